@@ -10,4 +10,32 @@ if(NOT Eigen3_FOUND OR NOT assimp_FOUND OR NOT CGAL_FOUND)
   return()
 endif()
 set(ROCKLAB_HAVE_GEOMETRY ON PARENT_SCOPE)
-# (library target rocklab_geometry is defined here)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3 REQUIRED)
+
+# CGAL is confined to mesh/repair.cpp and mesh/raycast.cpp (it compiles slowly).
+add_library(rocklab_geometry STATIC
+  mesh/import.cpp
+  mesh/mass.cpp
+  mesh/repair.cpp
+  mesh/raycast.cpp
+  sh/quadrature.cpp
+  sh/basis.cpp
+  sh/surface.cpp
+  sh/fit.cpp
+  sh/parameterize.cpp
+  sh/random.cpp
+  fill/distance_grid.cpp
+  fill/packed.cpp
+  fill/clump.cpp
+  fill/metrics.cpp
+  io/block_io.cpp
+  reconstruct.cpp
+)
+target_include_directories(rocklab_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rocklab_geometry
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp CGAL::CGAL OpenMP::OpenMP_CXX)
+# CGAL's headers are not -Wextra clean; keep our own warnings visible but silence theirs.
+set_source_files_properties(mesh/repair.cpp mesh/raycast.cpp PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter")

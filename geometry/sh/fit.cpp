@@ -1,0 +1,126 @@
+#include "geometry/sh/fit.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <string>
+
+namespace rl::geom {
+
+namespace {
+// Solve min |W^(1/2)(Y a - X)| by the normal equations (Y^T W Y) a = Y^T W X with a Cholesky
+// (LDLT) factorisation: K = (L+1)^2 <= ~1000 is small, N can be large, and forming Y^T Y by a
+// rank update is far cheaper than a QR of the N x K matrix.
+Eigen::MatrixXd solve_lsq(const std::vector<Eigen::Vector3d>& dirs, const Eigen::MatrixXd& rhs,
+                          int degree, const std::vector<double>* weights) {
+  const ShBasis b(degree);
+  const int K = b.count();
+  const std::size_t N = dirs.size();
+  if (N < std::size_t(K))
+    throw GeometryError("least-squares SH fit of degree " + std::to_string(degree) + " needs at least " +
+                        std::to_string(K) + " points, got " + std::to_string(N));
+  Eigen::MatrixXd Y(N, K);
+  std::vector<double> row(K);
+  for (std::size_t i = 0; i < N; ++i) {
+    const Eigen::Vector3d& u = dirs[i];
+    const double ct = std::clamp(u.z(), -1.0, 1.0);
+    const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
+    b.eval(ct, st, std::atan2(u.y(), u.x()), row.data());
+    const double w = weights ? std::sqrt((*weights)[i]) : 1.0;
+    for (int k = 0; k < K; ++k) Y(i, k) = w * row[k];
+  }
+  Eigen::MatrixXd R = rhs;
+  if (weights)
+    for (std::size_t i = 0; i < N; ++i) R.row(i) *= std::sqrt((*weights)[i]);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K, K);
+  A.selfadjointView<Eigen::Lower>().rankUpdate(Y.transpose());
+  const Eigen::MatrixXd Yr = Y.transpose() * R;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  const Eigen::VectorXd d = ldlt.vectorD();
+  const double dmax = d.cwiseAbs().maxCoeff(), dmin = d.minCoeff();
+  if (ldlt.info() != Eigen::Success || !(dmin > 1e-12 * dmax))
+    throw GeometryError("least-squares SH fit of degree " + std::to_string(degree) +
+                        " is singular: the points do not cover the sphere of directions densely enough");
+  return ldlt.solve(Yr);
+}
+} // namespace
+
+ShModel fit_radial_lsq(const std::vector<Eigen::Vector3d>& points, int degree, const std::vector<double>* weights) {
+  std::vector<Eigen::Vector3d> dirs(points.size());
+  Eigen::MatrixXd r(points.size(), 1);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    r(i, 0) = points[i].norm();
+    if (!(r(i, 0) > 0)) throw GeometryError("radial SH fit: a surface point sits on the SH origin");
+    dirs[i] = points[i] / r(i, 0);
+  }
+  ShModel m;
+  m.degree = degree;
+  m.kind = ShKind::Radial;
+  m.a = solve_lsq(dirs, r, degree, weights);
+  return m;
+}
+
+ShModel fit_cartesian_lsq(const std::vector<Eigen::Vector3d>& sphere_params,
+                          const std::vector<Eigen::Vector3d>& points, int degree) {
+  if (sphere_params.size() != points.size()) throw GeometryError("Cartesian SH fit: size mismatch");
+  Eigen::MatrixXd X(points.size(), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) X.row(i) = points[i].transpose();
+  ShModel m;
+  m.degree = degree;
+  m.kind = ShKind::Cartesian;
+  m.a = solve_lsq(sphere_params, X, degree, nullptr);
+  return m;
+}
+
+std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centre, const SphereGrid& g) {
+  std::vector<double> r(g.size());
+  bool missed = false;
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(g.size()); ++i) {
+    const auto h = rc.hits(centre, g.direction(i));
+    if (h.empty()) {
+#pragma omp atomic write
+      missed = true;
+      r[i] = 0;
+    } else r[i] = h.back();
+  }
+  if (missed) throw GeometryError("ray casting: a ray from the centre misses the surface (centre outside or surface open)");
+  return r;
+}
+
+ShModel fit_radial_quadrature(const SphereGrid& g, const std::vector<double>& r, int degree) {
+  if (g.n_theta() <= degree || g.n_phi() <= 2 * degree)
+    throw GeometryError("quadrature SH fit: grid too coarse for degree " + std::to_string(degree));
+  const ShBasis b(degree);
+  const int K = b.count();
+  ShModel m;
+  m.degree = degree;
+  m.kind = ShKind::Radial;
+  m.a = Eigen::MatrixXd::Zero(K, 1);
+  std::vector<double> y(K);
+  Eigen::Map<Eigen::VectorXd> yv(y.data(), K);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    b.eval(g.cos_theta(i), g.sin_theta(i), g.phi(i), y.data());
+    m.a.col(0) += (g.weight(i) * r[i]) * yv;
+  }
+  return m;
+}
+
+std::vector<double> vertex_solid_angles(const TriMesh& mesh) {
+  std::vector<double> w(mesh.vertices.size(), 0.0);
+  for (const auto& f : mesh.faces) {
+    // Van Oosterom & Strackee (1983): solid angle of a triangle seen from the origin.
+    const Eigen::Vector3d& a = mesh.vertices[f[0]];
+    const Eigen::Vector3d& b = mesh.vertices[f[1]];
+    const Eigen::Vector3d& c = mesh.vertices[f[2]];
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double num = a.dot(b.cross(c));
+    const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    const double omega = std::abs(2 * std::atan2(num, den));
+    for (int k = 0; k < 3; ++k) w[f[k]] += omega / 3;
+  }
+  return w;
+}
+
+} // namespace rl::geom
