@@ -1,0 +1,23 @@
+// The subcommands of `rocklab`. Each lives in its own cmd_*.cpp and adds itself to the CLI11 app;
+// a command's callback throws on failure (main prints the message and exits non-zero).
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace rl::cli {
+// Thrown by a command that finished but must exit non-zero (it has already said why).
+struct ExitCode {
+  int code;
+};
+
+void register_run(CLI::App& app);    // rocklab run <scenario.toml> --out DIR
+void register_bench(CLI::App& app);  // rocklab bench [--quick] [--case NAME]
+#ifdef ROCKLAB_HAVE_GEOMETRY
+void register_geometry(CLI::App& app);  // rocklab reconstruct ..., rocklab blocks ...
+#endif
+#ifdef ROCKLAB_HAVE_RENDER
+void register_render(CLI::App& app);  // rocklab render <run-dir> ...
+#endif
+} // namespace rl::cli

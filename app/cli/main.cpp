@@ -1,0 +1,32 @@
+// rocklab: the command-line front door. Subcommands register themselves (commands.hpp).
+#include "cli/commands.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"RockLab: discrete-element laboratory for rock mechanics"};
+  app.set_version_flag("--version", std::string("rocklab ") + ROCKLAB_VERSION);
+  app.require_subcommand(1);
+  rl::cli::register_run(app);
+  rl::cli::register_bench(app);
+#ifdef ROCKLAB_HAVE_GEOMETRY
+  rl::cli::register_geometry(app);
+#endif
+#ifdef ROCKLAB_HAVE_RENDER
+  rl::cli::register_render(app);
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const rl::cli::ExitCode& e) {
+    return e.code;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rocklab: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

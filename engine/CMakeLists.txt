@@ -1,0 +1,14 @@
+# engine/: the DEM core. Depends on OpenMP and header-only JSON only: no VTK, Qt, CGAL or assimp.
+add_library(rocklab_engine STATIC
+  core/particles.cpp
+  core/material.cpp
+  core/simulation.cpp
+  boundary/wall.cpp
+  search/neighbour_list.cpp
+  record/history.cpp
+  record/vtu_writer.cpp
+  lab/probes.cpp
+  lab/run.cpp
+)
+target_include_directories(rocklab_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rocklab_engine PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

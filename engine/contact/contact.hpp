@@ -1,0 +1,50 @@
+// What a contact law sees and returns. A contact law is a struct with a `name` and a static
+// `compute` (see linear.hpp); registry.hpp lists them. Particle-particle and particle-wall
+// contacts use the same laws (a wall is a body of infinite mass).
+#pragma once
+
+#include "core/material.hpp"
+#include "core/vec3.hpp"
+
+namespace rl {
+
+// Geometry and kinematics of one touching contact at step n.
+struct ContactKinematics {
+  Vec3 n;          // unit normal, from body i towards body j (for a wall: from the wall to the particle, i = wall)
+  double overlap;  // > 0 when touching, m
+  Vec3 v_rel;      // velocity of j's contact point relative to i's, at t - dt/2, m/s
+  Vec3 v_rel_now;  // the same estimated at time t (for velocity-dependent forces), m/s
+  Vec3 w_twist;    // mean angular velocity of the two bodies (rigid rotation of the contact frame)
+  double m_eff;    // reduced mass m_i m_j / (m_i + m_j) (particle mass for a wall), kg
+  double dt;       // s
+};
+
+// History a contact keeps from step to step.
+struct ContactHistory {
+  Vec3 shear; // elastic shear force on body j, global frame, N (kept in the contact plane)
+  Vec3 damp;  // dashpot force on body j of the previous step (for the energy ledger's trapezoid)
+};
+
+// What the law returns. Force on j; i receives the opposite.
+struct ContactResult {
+  Vec3 force;          // total force on j (elastic + dashpot), N
+  double fn = 0;       // elastic normal force, compression positive, N
+  double e_strain = 0; // strain energy stored in the contact (ch. IV Eq. 7), J
+  double de_visc = 0;  // energy dissipated by dashpots over the last step, J
+  double de_fric = 0;  // energy dissipated by Coulomb slip over the last step, J
+  bool sliding = false;
+};
+
+// Projects the stored shear force onto the current contact plane and turns it with the rigid
+// rotation of the pair about the normal, keeping its magnitude (the force is "kept in the
+// contact frame as the contact rotates").
+inline Vec3 rotate_shear_into_plane(const Vec3& fs, const Vec3& n, const Vec3& w_twist, double dt) {
+  const double mag2 = norm2(fs);
+  if (mag2 == 0) return fs;
+  Vec3 t = fs - n * dot(fs, n);
+  t += cross(n * (dot(w_twist, n) * dt), t);
+  const double t2 = norm2(t);
+  return t2 > 0 ? t * std::sqrt(mag2 / t2) : Vec3{};
+}
+
+} // namespace rl

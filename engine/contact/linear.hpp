@@ -1,0 +1,56 @@
+// Linear contact law with Coulomb slip and viscous dashpots (thesis ch. IV Eqs. 1-3, 8-9):
+//   F_n = k_n u_n + c_n du_n/dt                 (secant normal stiffness, Eq. 1 and Eq. 8)
+//   F_s <- F_s + k_s du_s  (incremental), |F_s| <= mu F_n   (Eqs. 2-3)
+//   dashpot c = 2 beta sqrt(m* k) on the normal and, while sticking, the shear part (Eq. 9).
+// The dashpot may pull (tensile total normal force), as in the analytic spring-dashpot, so that
+// e = exp(-pi zeta / sqrt(1 - zeta^2)) holds.
+#pragma once
+
+#include "contact/contact.hpp"
+
+#include <cmath>
+#include <string_view>
+
+namespace rl {
+
+struct LinearContact {
+  static constexpr std::string_view name = "linear";
+
+  static void compute(const ContactKinematics& k, const ContactParams& p, ContactHistory& h,
+                      ContactResult& r) {
+    const double vn = dot(k.v_rel, k.n); // > 0: separating
+    const Vec3 vs = k.v_rel - k.n * vn;
+
+    r.fn = p.kn * k.overlap;
+    // Incremental shear: turn the old force with the contact, add k_s du_s.
+    Vec3 fs = rotate_shear_into_plane(h.shear, k.n, k.w_twist, k.dt) - vs * (p.ks * k.dt);
+    const double fs_max = p.mu * r.fn;
+    const double fs2 = norm2(fs);
+    r.de_fric = 0;
+    r.sliding = false;
+    if (fs2 > fs_max * fs_max) {
+      // Slip: the strain energy above the Coulomb limit is dissipated by friction.
+      r.de_fric = p.ks > 0 ? (fs2 - fs_max * fs_max) / (2 * p.ks) : 0;
+      fs *= fs_max / std::sqrt(fs2);
+      r.sliding = true;
+    }
+    h.shear = fs;
+
+    // Dashpots: force on j opposes the relative motion. No shear dashpot while sliding.
+    Vec3 fd{};
+    const double vn_now = dot(k.v_rel_now, k.n);
+    if (p.beta_n > 0) fd -= k.n * (2 * p.beta_n * std::sqrt(k.m_eff * p.kn) * vn_now);
+    if (p.beta_s > 0 && !r.sliding)
+      fd -= (k.v_rel_now - k.n * vn_now) * (2 * p.beta_s * std::sqrt(k.m_eff * p.ks));
+    // Energy dissipated over the step, trapezoid of the previous and current dashpot forces
+    // against the half-step velocity: summed over steps this equals sum F_d(t) . v(t), the
+    // leapfrog's own kinetic-energy bookkeeping.
+    r.de_visc = -0.5 * dot(h.damp + fd, k.v_rel) * k.dt;
+    h.damp = fd;
+
+    r.force = k.n * r.fn + fs + fd;
+    r.e_strain = 0.5 * (p.kn > 0 ? r.fn * r.fn / p.kn : 0) + 0.5 * (p.ks > 0 ? norm2(fs) / p.ks : 0);
+  }
+};
+
+} // namespace rl

@@ -1,0 +1,31 @@
+// A scene: everything a run starts from. Built by app/scenario from a TOML file or by a lab
+// builder; the Simulation takes it over.
+#pragma once
+
+#include "boundary/wall.hpp"
+#include "core/material.hpp"
+#include "core/particles.hpp"
+
+#include <vector>
+
+namespace rl {
+
+struct SceneOptions {
+  int dim = 3;                  // 3: spheres; 2: discs of unit thickness in the x-y plane
+  Vec3 gravity{0, 0, -9.81};    // m/s^2
+  double local_damping = 0;     // PFC local non-viscous damping alpha (F_d = -alpha |F| sign v)
+  double time_step = 0;         // s; 0: safety_factor x critical
+  double safety_factor = 0.3;   // of the critical step (see timestep.hpp)
+  double skin = 0;              // Verlet skin, m; 0: 0.2 x the smallest radius... (see Simulation)
+  double max_overlap_ratio = 0.5; // overlap / smaller radius above which the run is stopped
+  int threads = 0;              // OpenMP threads; 0: the runtime's default
+};
+
+struct Scene {
+  SceneOptions options;
+  std::vector<Material> materials;
+  Particles particles;
+  std::vector<Wall> walls;
+};
+
+} // namespace rl

@@ -1,0 +1,587 @@
+#include "core/simulation.hpp"
+
+#include "contact/registry.hpp"
+#include "core/error.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace rl {
+
+namespace {
+
+// Reductions run over fixed blocks of items, summed in block order afterwards: the result is the
+// same for any thread count.
+constexpr std::size_t kBlock = 1024;
+
+std::size_t blocks_of(std::size_t n) { return (n + kBlock - 1) / kBlock; }
+
+struct Timer {
+  double& sink;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  explicit Timer(double& s) : sink(s) {}
+  ~Timer() { sink += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+};
+
+std::string fmt_g(double v) {
+  std::ostringstream o;
+  o.precision(4);
+  o << v;
+  return o.str();
+}
+
+} // namespace
+
+Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
+  auto& opt = scene_.options;
+  auto& P = scene_.particles;
+  if (opt.dim != 2 && opt.dim != 3) throw SceneError("dimension must be 2 or 3, got " + std::to_string(opt.dim));
+  if (scene_.materials.empty()) throw SceneError("the scene has no material");
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+
+  // Contact parameters for every pair of materials, with the law resolved by name.
+  const std::size_t nm = scene_.materials.size();
+  pair_params_.resize(nm * nm);
+  for (std::size_t a = 0; a < nm; ++a) {
+    const auto& ma = scene_.materials[a];
+    if (!(ma.density > 0)) throw SceneError("material '" + ma.name + "': density must be > 0");
+    if (!(ma.kn > 0) || !(ma.ks >= 0)) throw SceneError("material '" + ma.name + "': kn must be > 0 and ks >= 0");
+    if (!(ma.friction >= 0)) throw SceneError("material '" + ma.name + "': friction must be >= 0");
+    const int model = contact_model_index(ma.contact_model);
+    if (model < 0)
+      throw SceneError("material '" + ma.name + "': unknown contact model '" + ma.contact_model +
+                       "' (known: " + contact_model_names() + ")");
+    for (std::size_t b = 0; b < nm; ++b)
+      pair_params_[a * nm + b] = combine(ma, scene_.materials[b], std::uint8_t(model));
+  }
+  double rmin = 1e300, rsum = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!(P.radius[i] > 0)) throw SceneError("particle " + std::to_string(P.id[i]) + ": radius must be > 0");
+    if (P.material[i] < 0 || std::size_t(P.material[i]) >= nm)
+      throw SceneError("particle " + std::to_string(P.id[i]) + ": material index out of range");
+    if (!finite(P.pos[i]) || !finite(P.vel[i]) || !finite(P.omega[i]))
+      throw SceneError("particle " + std::to_string(P.id[i]) + ": position or velocity not finite");
+    if (opt.dim == 2) {
+      P.pos[i].z = P.vel[i].z = 0;
+      P.omega[i].x = P.omega[i].y = 0;
+    }
+    rmin = std::min(rmin, P.radius[i]);
+    rsum += P.radius[i];
+  }
+  for (auto& w : scene_.walls) {
+    if (!(w.contact.kn > 0)) throw SceneError("wall '" + w.name + "': kn must be > 0");
+    if (norm(w.normal) == 0) throw SceneError("wall '" + w.name + "': normal/axis must be non-zero");
+    w.normal = normalized(w.normal);
+    if (w.shape == WallShape::Rectangle && !(w.half_u > 0 && w.half_v > 0))
+      throw SceneError("wall '" + w.name + "': a rectangle needs positive half extents");
+    if (w.shape == WallShape::Cylinder && !(w.radius > 0))
+      throw SceneError("wall '" + w.name + "': a cylinder needs a positive radius");
+    // Orthonormal in-plane axes (rectangles keep theirs if given consistently).
+    Vec3 u = w.u - w.normal * dot(w.u, w.normal);
+    if (norm(u) < 1e-9) u = std::abs(w.normal.x) < 0.9 ? cross(w.normal, {1, 0, 0}) : cross(w.normal, {0, 1, 0});
+    w.u = normalized(u);
+    w.v = cross(w.normal, w.u);
+  }
+  const double rmean = P.size() ? rsum / double(P.size()) : 1;
+  skin_ = opt.skin > 0 ? opt.skin : 0.15 * rmean;
+  (void)rmin;
+
+  acc_prev_.assign(P.size(), Vec3{});
+  alpha_prev_.assign(P.size(), Vec3{});
+  wall_contacts_.resize(scene_.walls.size());
+  wall_shift_.assign(scene_.walls.size(), 0);
+  rebuild();
+  compute_critical_dt(true);
+  if (opt.time_step > 0) {
+    set_time_step(opt.time_step);
+  } else {
+    if (!(opt.safety_factor > 0 && opt.safety_factor <= 1))
+      throw SceneError("safety_factor must be in (0, 1], got " + fmt_g(opt.safety_factor));
+    dt_ = opt.safety_factor * dt_critical_;
+  }
+}
+
+void Simulation::set_time_step(double dt) {
+  if (!(dt > 0)) throw SceneError("time_step must be > 0, got " + fmt_g(dt));
+  if (dt > dt_critical_)
+    throw SceneError("time_step " + fmt_g(dt) + " s is above the critical step " + fmt_g(dt_critical_) +
+                     " s (min over particles of sqrt(m/k), translation and rotation); use at most " +
+                     fmt_g(dt_critical_) + " s or set safety_factor instead");
+  dt_ = dt;
+}
+
+void Simulation::set_reference() { scene_.particles.ref_pos = scene_.particles.pos; }
+
+void Simulation::compute_critical_dt(bool initial) {
+  const auto& P = scene_.particles;
+  const std::size_t n = P.size();
+  std::vector<double> kt(n, 0), kr(n, 0);
+  const auto& C = contacts_;
+  for (std::size_t p = 0; p < C.size(); ++p) {
+    const auto i = C.i[p], j = C.j[p];
+    const double rs = P.radius[i] + P.radius[j];
+    if (norm2(P.pos[j] - P.pos[i]) >= rs * rs) continue;
+    const ContactParams cp = params(P.material[i], P.material[j]);
+    kt[i] += cp.kn, kt[j] += cp.kn;
+    kr[i] += cp.ks * P.radius[i] * P.radius[i];
+    kr[j] += cp.ks * P.radius[j] * P.radius[j];
+  }
+  for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
+    const Wall& wall = scene_.walls[w];
+    for (auto i : wall_contacts_[w].particle) {
+      if (wall_gap(wall, P.pos[i], P.radius[i]) >= 0) continue;
+      kt[i] += wall.contact.kn;
+      kr[i] += wall.contact.ks * P.radius[i] * P.radius[i];
+    }
+  }
+  // A particle without contacts may still meet the stiffest contact it can have.
+  const std::size_t nm = scene_.materials.size();
+  std::vector<double> kmax_n(nm, 0), kmax_s(nm, 0);
+  for (std::size_t a = 0; a < nm; ++a) {
+    for (std::size_t b = 0; b < nm; ++b) {
+      kmax_n[a] = std::max(kmax_n[a], pair_params_[a * nm + b].kn);
+      kmax_s[a] = std::max(kmax_s[a], pair_params_[a * nm + b].ks);
+    }
+    for (const auto& w : scene_.walls) {
+      kmax_n[a] = std::max(kmax_n[a], w.contact.kn);
+      kmax_s[a] = std::max(kmax_s[a], w.contact.ks);
+    }
+  }
+  double best = 1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (P.flags[i] & kFixedTranslation) continue;
+    const auto m = std::size_t(P.material[i]);
+    const double r2 = P.radius[i] * P.radius[i];
+    const double k_t = std::max(kt[i], kmax_n[m]);
+    const double k_r = std::max(kr[i], kmax_s[m] * r2);
+    double d = std::sqrt(P.mass[i] / k_t);
+    if (k_r > 0 && !(P.flags[i] & kFixedRotation)) d = std::min(d, std::sqrt(P.inertia[i] / k_r));
+    best = std::min(best, d);
+  }
+  if (initial) dt_critical_ = best;
+  dt_critical_now_ = best;
+  if (!initial && dt_ > dt_critical_now_) ++dt_warnings_;
+}
+
+void Simulation::rebuild() {
+  Timer timer(times_.search);
+  auto& P = scene_.particles;
+  const std::size_t n = P.size();
+  PairCandidates cand;
+  build_pairs(P.pos, P.radius, skin_, scene_.options.dim, cand);
+
+  // Carry each contact's history over from the old list (both sorted by (i, j)).
+  ContactList next;
+  const std::size_t np = cand.i.size();
+  next.i = std::move(cand.i);
+  next.j = std::move(cand.j);
+  next.first = std::move(cand.first);
+  next.history.assign(np, ContactHistory{});
+  next.force.assign(np, Vec3{});
+  next.torque_i.assign(np, Vec3{});
+  next.torque_j.assign(np, Vec3{});
+  next.fn.assign(np, 0.0);
+  next.touching.assign(np, 0);
+  const ContactList& old = contacts_;
+  if (old.size() > 0 && old.first.size() == n + 1) {
+#pragma omp parallel for schedule(dynamic, 512) if (n > 2048)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t o = old.first[i];
+      const std::uint32_t oe = old.first[i + 1];
+      for (std::uint32_t p = next.first[i]; p < next.first[i + 1]; ++p) {
+        while (o < oe && old.j[o] < next.j[p]) ++o;
+        if (o < oe && old.j[o] == next.j[p]) {
+          next.history[p] = old.history[o];
+          next.touching[p] = old.touching[o];
+        }
+      }
+    }
+  }
+  contacts_ = std::move(next);
+
+  // Per-particle adjacency (pairs in index order) for the deterministic force gather.
+  adj_first_.assign(n + 1, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    ++adj_first_[contacts_.i[p] + 1];
+    ++adj_first_[contacts_.j[p] + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) adj_first_[k + 1] += adj_first_[k];
+  adj_.resize(2 * np);
+  {
+    std::vector<std::uint32_t> fill(adj_first_.begin(), adj_first_.end() - 1);
+    for (std::size_t p = 0; p < np; ++p) {
+      adj_[fill[contacts_.i[p]]++] = std::uint32_t(p << 1);
+      adj_[fill[contacts_.j[p]]++] = std::uint32_t(p << 1 | 1);
+    }
+  }
+
+  // Wall candidates: particles within the skin of each wall, history carried over by merge.
+  for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
+    const Wall& wall = scene_.walls[w];
+    std::vector<std::uint8_t> near(n);
+#pragma omp parallel for schedule(static) if (n > 4096)
+    for (std::size_t k = 0; k < n; ++k) near[k] = wall_gap(wall, P.pos[k], P.radius[k]) < skin_;
+    WallContacts next_w;
+    const WallContacts& old_w = wall_contacts_[w];
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!near[k]) continue;
+      while (o < old_w.particle.size() && old_w.particle[o] < k) ++o;
+      next_w.particle.push_back(std::uint32_t(k));
+      const bool had = o < old_w.particle.size() && old_w.particle[o] == k;
+      next_w.history.push_back(had ? old_w.history[o] : ContactHistory{});
+      next_w.touching.push_back(had ? old_w.touching[o] : 0);
+    }
+    const std::size_t nc = next_w.particle.size();
+    next_w.force.assign(nc, Vec3{});
+    next_w.torque.assign(nc, Vec3{});
+    next_w.fn.assign(nc, 0.0);
+    wall_contacts_[w] = std::move(next_w);
+    wall_shift_[w] = 0;
+  }
+
+  pos_at_build_ = P.pos;
+  max_disp2_ = 0;
+  need_rebuild_ = false;
+  ++rebuilds_;
+  if (step_ > 0) compute_critical_dt(false);
+}
+
+void Simulation::contact_stage() {
+  Timer timer(times_.contacts);
+  auto& P = scene_.particles;
+  auto& C = contacts_;
+  const std::size_t np = C.size();
+  const double dt = dt_;
+  const double max_ratio = scene_.options.max_overlap_ratio;
+  const std::size_t nb = blocks_of(np);
+  block_buf_.assign(4 * nb, 0.0); // strain, viscous, friction, first bad pair (+1)
+
+#pragma omp parallel for schedule(static) if (nb > 1)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double e_s = 0, e_v = 0, e_f = 0, bad = 0;
+    const std::size_t end = std::min(np, (b + 1) * kBlock);
+    for (std::size_t p = b * kBlock; p < end; ++p) {
+      const std::uint32_t i = C.i[p], j = C.j[p];
+      const Vec3 d = P.pos[j] - P.pos[i];
+      const double rs = P.radius[i] + P.radius[j];
+      const double dist2 = norm2(d);
+      ContactHistory& h = C.history[p];
+      if (dist2 >= rs * rs) {
+        if (C.touching[p]) {
+          // Separation: shear strain energy still stored is lost to friction, and the last
+          // dashpot interval closes the trapezoid.
+          const ContactParams cp = params(P.material[i], P.material[j]);
+          if (cp.ks > 0) e_f += 0.5 * norm2(h.shear) / cp.ks;
+          const Vec3 vrel = P.vel[j] - P.vel[i];
+          e_v += -0.5 * dot(h.damp, vrel) * dt;
+          h = ContactHistory{};
+          C.touching[p] = 0;
+          C.force[p] = C.torque_i[p] = C.torque_j[p] = Vec3{};
+          C.fn[p] = 0;
+        }
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      ContactKinematics k;
+      k.n = dist > 0 ? d / dist : Vec3{0, 0, 1};
+      k.overlap = rs - dist;
+      if (k.overlap > max_ratio * std::min(P.radius[i], P.radius[j]) && bad == 0) bad = double(p) + 1;
+      const double li = P.radius[i] - 0.5 * k.overlap, lj = P.radius[j] - 0.5 * k.overlap;
+      const Vec3 vci = P.vel[i] + cross(P.omega[i], k.n * li);
+      const Vec3 vcj = P.vel[j] - cross(P.omega[j], k.n * lj);
+      k.v_rel = vcj - vci;
+      k.w_twist = (P.omega[i] + P.omega[j]) * 0.5;
+      k.m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+      k.dt = dt;
+      const ContactParams cp = params(P.material[i], P.material[j]);
+      k.v_rel_now = k.v_rel;
+      if (cp.beta_n > 0 || cp.beta_s > 0) {
+        // Dashpots see the velocity at this step's time, v(t) ~ v(t - dt/2) + a(t - dt) dt/2,
+        // which makes the damped response second order in dt (the half-step velocity alone
+        // makes the restitution error first order).
+        const double h = 0.5 * dt;
+        const Vec3 wi = P.omega[i] + alpha_prev_[i] * h, wj = P.omega[j] + alpha_prev_[j] * h;
+        k.v_rel_now = (P.vel[j] + acc_prev_[j] * h - cross(wj, k.n * lj)) -
+                      (P.vel[i] + acc_prev_[i] * h + cross(wi, k.n * li));
+      }
+      ContactResult r;
+      dispatch_contact(cp.model, k, cp, h, r);
+      C.touching[p] = 1;
+      C.force[p] = r.force;
+      C.fn[p] = r.fn;
+      C.torque_j[p] = cross(k.n * (-lj), r.force);
+      C.torque_i[p] = cross(k.n * li, -r.force);
+      e_s += r.e_strain;
+      e_v += r.de_visc;
+      e_f += r.de_fric;
+    }
+    block_buf_[4 * b] = e_s;
+    block_buf_[4 * b + 1] = e_v;
+    block_buf_[4 * b + 2] = e_f;
+    block_buf_[4 * b + 3] = bad;
+  }
+  strain_now_ = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    strain_now_ += block_buf_[4 * b];
+    acc_.dissipated_viscous += block_buf_[4 * b + 1];
+    acc_.dissipated_friction += block_buf_[4 * b + 2];
+    if (block_buf_[4 * b + 3] > 0) {
+      const std::size_t p = std::size_t(block_buf_[4 * b + 3] - 1);
+      const auto i = C.i[p], j = C.j[p];
+      const double ov = P.radius[i] + P.radius[j] - norm(P.pos[j] - P.pos[i]);
+      throw InstabilityError("exploding overlap at step " + std::to_string(step_) + " (t = " + fmt_g(time_) +
+                             " s): particles " + std::to_string(P.id[i]) + " and " + std::to_string(P.id[j]) +
+                             " overlap by " + fmt_g(ov) + " m, more than " + fmt_g(max_ratio) +
+                             " of the smaller radius; time step " + fmt_g(dt_) + " s vs current critical " +
+                             fmt_g(dt_critical_now_) + " s — reduce the time step, the velocities or raise the stiffness");
+    }
+  }
+
+  // Gather: each particle sums its own pairs in a fixed order (no atomics, deterministic).
+  const std::size_t n = P.size();
+#pragma omp parallel for schedule(static) if (n > 2048)
+  for (std::size_t a = 0; a < n; ++a) {
+    Vec3 f{}, t{};
+    for (std::uint32_t s = adj_first_[a]; s < adj_first_[a + 1]; ++s) {
+      const std::uint32_t e = adj_[s], p = e >> 1;
+      if (e & 1) {
+        f += C.force[p];
+        t += C.torque_j[p];
+      } else {
+        f -= C.force[p];
+        t += C.torque_i[p];
+      }
+    }
+    P.force[a] = f;
+    P.torque[a] = t;
+  }
+}
+
+void Simulation::wall_stage() {
+  Timer timer(times_.walls);
+  auto& P = scene_.particles;
+  const double dt = dt_;
+  for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
+    Wall& wall = scene_.walls[w];
+    WallContacts& W = wall_contacts_[w];
+    const std::size_t nc = W.particle.size();
+    const std::size_t nb = blocks_of(nc);
+    // strain, viscous, friction, work, fx, fy, fz, fn, contacts
+    constexpr int kF = 9;
+    std::vector<double> buf(kF * nb, 0.0);
+#pragma omp parallel for schedule(static) if (nb > 1)
+    for (std::size_t b = 0; b < nb; ++b) {
+      double* out = &buf[kF * b];
+      const std::size_t end = std::min(nc, (b + 1) * kBlock);
+      for (std::size_t c = b * kBlock; c < end; ++c) {
+        const std::uint32_t i = W.particle[c];
+        ContactHistory& h = W.history[c];
+        ContactKinematics k;
+        if (!wall_contact(wall, P.pos[i], P.radius[i], k.n, k.overlap)) {
+          if (W.touching[c]) {
+            if (wall.contact.ks > 0) out[2] += 0.5 * norm2(h.shear) / wall.contact.ks;
+            out[1] += -0.5 * dot(h.damp, P.vel[i] - wall.velocity) * dt;
+            h = ContactHistory{};
+            W.touching[c] = 0;
+          }
+          W.force[c] = W.torque[c] = Vec3{};
+          W.fn[c] = 0;
+          continue;
+        }
+        const double lp = P.radius[i] - 0.5 * k.overlap;
+        Vec3 v_wall = wall.velocity;
+        if (wall.shape == WallShape::Cylinder) v_wall -= k.n * wall.radial_velocity;
+        k.v_rel = P.vel[i] - cross(P.omega[i], k.n * lp) - v_wall;
+        k.w_twist = P.omega[i] * 0.5;
+        k.m_eff = P.mass[i];
+        k.dt = dt;
+        k.v_rel_now = k.v_rel;
+        if (wall.contact.beta_n > 0 || wall.contact.beta_s > 0) {
+          const double h = 0.5 * dt;
+          k.v_rel_now = P.vel[i] + acc_prev_[i] * h - cross(P.omega[i] + alpha_prev_[i] * h, k.n * lp) - v_wall;
+        }
+        ContactResult r;
+        dispatch_contact(wall.contact.model, k, wall.contact, h, r);
+        W.touching[c] = 1;
+        W.force[c] = r.force;
+        W.torque[c] = cross(k.n * (-lp), r.force);
+        W.fn[c] = r.fn;
+        out[0] += r.e_strain;
+        out[1] += r.de_visc;
+        out[2] += r.de_fric;
+        out[3] += dot(r.force, v_wall) * dt;
+        out[4] -= r.force.x, out[5] -= r.force.y, out[6] -= r.force.z;
+        out[7] += dot(r.force, k.n);
+        out[8] += 1;
+      }
+    }
+    double sum[kF] = {};
+    for (std::size_t b = 0; b < nb; ++b)
+      for (int q = 0; q < kF; ++q) sum[q] += buf[kF * b + q];
+    strain_now_ += sum[0];
+    acc_.dissipated_viscous += sum[1];
+    acc_.dissipated_friction += sum[2];
+    acc_.wall_work += sum[3];
+    wall.work += sum[3];
+    wall.force = {sum[4], sum[5], sum[6]};
+    wall.normal_force = sum[7];
+    wall.contacts = int(sum[8]);
+    for (std::size_t c = 0; c < nc; ++c) { // serial, fixed order: deterministic
+      if (!W.touching[c]) continue;
+      P.force[W.particle[c]] += W.force[c];
+      P.torque[W.particle[c]] += W.torque[c];
+    }
+  }
+}
+
+void Simulation::integrate_stage() {
+  Timer timer(times_.integrate);
+  auto& P = scene_.particles;
+  const std::size_t n = P.size();
+  const double dt = dt_;
+  const Vec3 g = scene_.options.gravity;
+  const double alpha = scene_.options.local_damping;
+  const bool two_d = scene_.options.dim == 2;
+  const bool first = !started_;
+  const std::size_t nb = blocks_of(n);
+  constexpr int kF = 6; // ke_t, ke_r, potential, local, max disp^2, first bad particle (+1)
+  std::vector<double> buf(kF * nb, 0.0);
+
+  // Local non-viscous damping (PFC): F_d = -alpha |F| sign(v), per component, against the
+  // unbalanced force; it dissipates F_d . v over the step.
+  auto damp = [alpha](const Vec3& f, const Vec3& v) {
+    Vec3 d;
+    for (int a = 0; a < 3; ++a) d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
+    return d;
+  };
+
+#pragma omp parallel for schedule(static) if (nb > 1)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double* out = &buf[kF * b];
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      const double m = P.mass[i];
+      Vec3 f = P.force[i];
+      Vec3 t = P.torque[i];
+      if (two_d) f.z = 0, t.x = 0, t.y = 0;
+      Vec3 v_old = P.vel[i], w_old = P.omega[i];
+      out[2] -= m * dot(g, P.pos[i]);
+      if (!(P.flags[i] & kFixedTranslation)) {
+        Vec3 ft = f + g * m;
+        if (alpha > 0) ft += damp(ft, v_old);
+        const Vec3 a = ft * P.inv_mass[i];
+        if (first) v_old -= a * (0.5 * dt); // initial v(0) -> v(-dt/2)
+        const Vec3 v_new = v_old + a * dt;
+        acc_prev_[i] = a;
+        if (alpha > 0) out[3] -= dot(damp(f + g * m, P.vel[i]), (v_old + v_new) * 0.5) * dt;
+        P.vel[i] = v_new;
+      }
+      if (!(P.flags[i] & kFixedRotation)) {
+        Vec3 tt = t;
+        if (alpha > 0) tt += damp(t, w_old);
+        const Vec3 aw = tt * P.inv_inertia[i];
+        if (first) w_old -= aw * (0.5 * dt);
+        const Vec3 w_new = w_old + aw * dt;
+        alpha_prev_[i] = aw;
+        if (alpha > 0) out[3] -= dot(damp(t, P.omega[i]), (w_old + w_new) * 0.5) * dt;
+        P.omega[i] = w_new;
+      }
+      // Synchronised velocities at this step's time, for the kinetic energy (Eq. 6).
+      const Vec3 vb = (v_old + P.vel[i]) * 0.5, wb = (w_old + P.omega[i]) * 0.5;
+      out[0] += 0.5 * m * norm2(vb);
+      out[1] += 0.5 * P.inertia[i] * norm2(wb);
+      P.pos[i] += P.vel[i] * dt;
+      if (two_d) P.pos[i].z = 0;
+      out[4] = std::max(out[4], norm2(P.pos[i] - pos_at_build_[i]));
+      if (out[5] == 0 && !(finite(P.pos[i]) && finite(P.vel[i]) && finite(P.omega[i]))) out[5] = double(i) + 1;
+    }
+  }
+  Ledger& L = acc_;
+  L.kinetic_translation = L.kinetic_rotation = L.potential = 0;
+  double disp2 = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    L.kinetic_translation += buf[kF * b];
+    L.kinetic_rotation += buf[kF * b + 1];
+    L.potential += buf[kF * b + 2];
+    L.dissipated_local += buf[kF * b + 3];
+    disp2 = std::max(disp2, buf[kF * b + 4]);
+    if (buf[kF * b + 5] > 0) {
+      const std::size_t i = std::size_t(buf[kF * b + 5] - 1);
+      throw InstabilityError("non-finite state (NaN/Inf) of particle " + std::to_string(P.id[i]) + " at step " +
+                             std::to_string(step_) + " (t = " + fmt_g(time_) + " s): time step " + fmt_g(dt_) +
+                             " s, current critical step " + fmt_g(dt_critical_now_) +
+                             " s; forces on it " + fmt_g(norm(P.force[i])) + " N");
+    }
+  }
+  L.strain = strain_now_;
+  started_ = true;
+  max_disp2_ = disp2;
+}
+
+void Simulation::move_walls() {
+  const double dt = dt_;
+  for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
+    Wall& wall = scene_.walls[w];
+    if (wall.servo.enabled) {
+      // Servo (PFC): v = G (sigma_target - sigma_measured), G = alpha A / (k_n^w N_c dt).
+      const double A = wall.stress_area();
+      double G = wall.servo.gain;
+      if (G <= 0) G = wall.servo.alpha * A / (wall.contact.kn * std::max(1, wall.contacts) * dt);
+      const double err = wall.servo.target_stress - wall.stress();
+      const double vmax = wall.servo.max_velocity;
+      const double v = std::clamp(G * err, -vmax, vmax);
+      if (wall.shape == WallShape::Cylinder) wall.radial_velocity = -v;
+      else wall.velocity = wall.normal * v;
+    }
+    wall.point += wall.velocity * dt;
+    if (wall.shape == WallShape::Cylinder) wall.radius += wall.radial_velocity * dt;
+    wall_shift_[w] += (norm(wall.velocity) + std::abs(wall.radial_velocity)) * dt;
+  }
+}
+
+void Simulation::step() {
+  if (!need_rebuild_) {
+    double wall_max = 0;
+    for (double s : wall_shift_) wall_max = std::max(wall_max, s);
+    const double d = std::sqrt(max_disp2_);
+    need_rebuild_ = 2 * d > skin_ || d + wall_max > skin_;
+  }
+  if (need_rebuild_) rebuild();
+  contact_stage();
+  if (!scene_.walls.empty()) wall_stage();
+  integrate_stage();
+  if (!scene_.walls.empty()) move_walls();
+  time_ += dt_;
+  ++step_;
+}
+
+Vec3 Simulation::velocity(std::size_t i) const {
+  // v(t_n) from v(t_n - dt/2) ... the stored one is v(t_n + dt/2) after the step; half a kick back.
+  const auto& P = scene_.particles;
+  if (P.flags[i] & kFixedTranslation) return P.vel[i];
+  Vec3 f = P.force[i] + scene_.options.gravity * P.mass[i];
+  return P.vel[i] - f * (0.5 * dt_ * P.inv_mass[i]);
+}
+
+Vec3 Simulation::angular_velocity(std::size_t i) const {
+  const auto& P = scene_.particles;
+  if (P.flags[i] & kFixedRotation) return P.omega[i];
+  return P.omega[i] - P.torque[i] * (0.5 * dt_ * P.inv_inertia[i]);
+}
+
+Ledger Simulation::ledger() const { return acc_; }
+
+std::size_t Simulation::touching_contacts() const {
+  std::size_t c = 0;
+  for (auto t : contacts_.touching) c += t;
+  for (const auto& w : wall_contacts_)
+    for (auto t : w.touching) c += t;
+  return c;
+}
+
+} // namespace rl

@@ -1,0 +1,121 @@
+// The stage loop. One step: [neighbour rebuild if needed] -> contact forces -> wall forces ->
+// integration (leapfrog) -> wall motion. A stage the scene does not use is not run: no walls, no
+// wall stage; no energy ledger, no per-step energy sums.
+#pragma once
+
+#include "contact/contact.hpp"
+#include "core/scene.hpp"
+#include "record/ledger.hpp"
+#include "search/neighbour_list.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rl {
+
+// Contacts between particles (structure of arrays), one entry per Verlet candidate pair.
+struct ContactList {
+  std::vector<std::uint32_t> i, j;
+  std::vector<ContactHistory> history;
+  std::vector<Vec3> force;              // on j (i receives -force), N
+  std::vector<Vec3> torque_i, torque_j; // N m
+  std::vector<double> fn;               // elastic normal force, compression positive
+  std::vector<std::uint8_t> touching;
+  std::vector<std::uint32_t> first;     // pairs of smaller index i: first[i] .. first[i+1]
+  std::size_t size() const { return i.size(); }
+};
+
+// Contacts between the particles and one wall: candidates within reach, with their history.
+struct WallContacts {
+  std::vector<std::uint32_t> particle; // sorted
+  std::vector<ContactHistory> history;
+  std::vector<Vec3> force, torque; // on the particle
+  std::vector<double> fn;
+  std::vector<std::uint8_t> touching;
+};
+
+struct StageTimes { // seconds spent per stage, cumulative
+  double search = 0, contacts = 0, walls = 0, integrate = 0;
+};
+
+class Simulation {
+public:
+  explicit Simulation(Scene scene);
+
+  void step();
+  void run_steps(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) step();
+  }
+
+  double dt() const { return dt_; }
+  double critical_dt() const { return dt_critical_; }
+  // Critical step of the current contact network (recomputed at each neighbour rebuild).
+  double current_critical_dt() const { return dt_critical_now_; }
+  double time() const { return time_; }
+  std::uint64_t steps() const { return step_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  std::uint64_t dt_warnings() const { return dt_warnings_; }
+
+  const Scene& scene() const { return scene_; }
+  Scene& scene() { return scene_; }
+  const Particles& particles() const { return scene_.particles; }
+  Particles& particles() { return scene_.particles; }
+  std::vector<Wall>& walls() { return scene_.walls; }
+  const std::vector<Wall>& walls() const { return scene_.walls; }
+  const ContactList& contacts() const { return contacts_; }
+  const std::vector<WallContacts>& wall_contacts() const { return wall_contacts_; }
+  const StageTimes& stage_times() const { return times_; }
+
+  // Velocities synchronised to the current time (leapfrog keeps them at half steps).
+  Vec3 velocity(std::size_t i) const;
+  Vec3 angular_velocity(std::size_t i) const;
+  // The ledger at the current time (kinetic and strain terms are evaluated now).
+  Ledger ledger() const;
+  std::size_t touching_contacts() const;
+
+  // Parameters of a contact between two materials (indices into scene().materials).
+  ContactParams contact_params(std::int32_t mi, std::int32_t mj) const { return params(mi, mj); }
+  // The ledger describes the state at the last force evaluation, one step before time().
+  double ledger_time() const { return started_ ? time_ - dt_ : 0.0; }
+
+  // Sets the reference state for displacement fields to the current positions.
+  void set_reference();
+  // Changes the time step (e.g. after a lab phase); refused above the critical step.
+  void set_time_step(double dt);
+
+private:
+  void rebuild();
+  void contact_stage();
+  void wall_stage();
+  void integrate_stage();
+  void move_walls();
+  void compute_critical_dt(bool initial);
+  ContactParams params(std::int32_t mi, std::int32_t mj) const {
+    return pair_params_[std::size_t(mi) * scene_.materials.size() + std::size_t(mj)];
+  }
+
+  Scene scene_;
+  std::vector<ContactParams> pair_params_;
+  ContactList contacts_;
+  std::vector<WallContacts> wall_contacts_;
+  std::vector<std::uint32_t> adj_first_, adj_;   // per particle: its pairs (pair << 1 | is_j)
+  std::vector<Vec3> pos_at_build_;
+  std::vector<Vec3> acc_prev_, alpha_prev_;       // accelerations of the last step (dashpot velocity estimate)
+  std::vector<double> wall_shift_;               // wall motion since the last build
+  double skin_ = 0;
+  double dt_ = 0, dt_critical_ = 0, dt_critical_now_ = 0;
+  double time_ = 0;
+  std::uint64_t step_ = 0, rebuilds_ = 0, dt_warnings_ = 0;
+  bool need_rebuild_ = true;
+  bool started_ = false;
+  double max_disp2_ = 0;
+
+  // Ledger accumulators and per-step quantities.
+  Ledger acc_;
+  double strain_now_ = 0;
+  std::vector<double> block_buf_;
+  StageTimes times_;
+};
+
+} // namespace rl

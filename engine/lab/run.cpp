@@ -1,0 +1,158 @@
+#include "lab/run.hpp"
+
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+#include "record/history.hpp"
+#include "record/vtu_writer.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+namespace rl {
+
+RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, const RunOptions& opt) {
+  namespace fs = std::filesystem;
+  RunOutcome out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double dt = sim.dt();
+  const std::uint64_t start_step = sim.steps();
+  std::uint64_t total = opt.duration > 0 ? std::uint64_t(std::ceil(opt.duration / dt - 1e-9)) : 0;
+  if (opt.max_steps > 0 && (total == 0 || opt.max_steps < total)) total = opt.max_steps;
+  if (total == 0) throw SceneError("the run has neither a duration nor a step limit");
+
+  std::vector<Probe*> raw;
+  for (auto& p : probes) raw.push_back(p.get());
+
+  const double hist_dt = opt.history_interval > 0 ? opt.history_interval : total * dt / 200.0;
+  const std::uint64_t hist_every =
+      opt.history_interval < 0 ? 0 : std::max<std::uint64_t>(1, std::uint64_t(std::llround(hist_dt / dt)));
+  const std::uint64_t snap_every =
+      opt.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(opt.snapshot_interval / dt))) : 0;
+
+  std::optional<HistoryWriter> history;
+  if (hist_every) history.emplace((fs::path(opt.out_dir) / "history.csv").string(), sim, raw);
+  std::optional<PvdWriter> pvd;
+  if (snap_every) {
+    fs::create_directories(fs::path(opt.out_dir) / "snapshots");
+    pvd.emplace((fs::path(opt.out_dir) / "particles.pvd").string());
+  }
+  auto snapshot = [&] {
+    char name[64];
+    std::snprintf(name, sizeof name, "snapshots/particles_%06zu.vtu", out.snapshots);
+    const std::string path = (fs::path(opt.out_dir) / name).string();
+    write_particles_vtu(path, sim);
+    if (opt.contact_snapshots) {
+      char cname[64];
+      std::snprintf(cname, sizeof cname, "snapshots/contacts_%06zu.vtp", out.snapshots);
+      write_contacts_vtp((fs::path(opt.out_dir) / cname).string(), sim);
+    }
+    pvd->add(sim.time(), name);
+    if (opt.on_snapshot) opt.on_snapshot(path, out.snapshots);
+    ++out.snapshots;
+  };
+
+  for (auto* p : raw) p->on_start(sim);
+  if (snap_every) snapshot();
+  const std::uint64_t progress_every = std::max<std::uint64_t>(1, total / 500);
+  try {
+    for (std::uint64_t k = 1; k <= total; ++k) {
+      sim.step();
+      bool stop = false;
+      for (auto* p : raw) {
+        p->on_step(sim);
+        stop = stop || p->wants_stop();
+      }
+      const bool last = k == total || stop;
+      if (history && (k % hist_every == 0 || last || k == 1)) history->write(sim);
+      if (snap_every && (k % snap_every == 0 || last)) snapshot();
+      if (opt.progress && (k % progress_every == 0 || last)) opt.progress(sim, double(k) / double(total));
+      if (stop) {
+        out.status = "stopped_by_probe";
+        break;
+      }
+    }
+  } catch (const InstabilityError& e) {
+    out.status = "failed";
+    out.error = e.what();
+    if (history) history->write(sim);
+  }
+  out.steps = sim.steps() - start_step;
+  out.history_rows = history ? history->rows() : 0;
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+nlohmann::json walls_json(const Simulation& sim) {
+  nlohmann::json ws = nlohmann::json::array();
+  auto v = [](const Vec3& a) { return nlohmann::json::array({a.x, a.y, a.z}); };
+  for (const auto& w : sim.walls()) {
+    nlohmann::json j;
+    j["name"] = w.name;
+    j["type"] = w.shape == WallShape::Plane ? "plane" : w.shape == WallShape::Rectangle ? "rectangle" : "cylinder";
+    j["point"] = v(w.point);
+    j[w.shape == WallShape::Cylinder ? "axis" : "normal"] = v(w.normal);
+    if (w.shape == WallShape::Rectangle) {
+      j["u"] = v(w.u);
+      j["v"] = v(w.v);
+      j["half_extent"] = {w.half_u, w.half_v};
+    }
+    if (w.shape == WallShape::Cylinder) {
+      j["radius"] = w.radius;
+      j["half_length"] = w.half_length;
+    }
+    j["force"] = v(w.force);
+    j["normal_force"] = w.normal_force;
+    j["stress"] = w.stress();
+    j["contacts"] = w.contacts;
+    j["work"] = w.work;
+    ws.push_back(j);
+  }
+  return ws;
+}
+
+nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<Probe>>& probes,
+                       const RunOutcome& o) {
+  nlohmann::json s;
+  s["status"] = o.status;
+  if (!o.error.empty()) s["error"] = o.error;
+  s["particles"] = sim.particles().size();
+  s["dimension"] = sim.scene().options.dim;
+  s["steps"] = sim.steps();
+  s["time"] = sim.time();
+  s["time_step"] = sim.dt();
+  s["critical_time_step"] = sim.critical_dt();
+  s["critical_time_step_final"] = sim.current_critical_dt();
+  s["time_step_warnings"] = sim.dt_warnings();
+  s["neighbour_rebuilds"] = sim.rebuilds();
+  s["touching_contacts"] = sim.touching_contacts();
+  s["threads"] = omp_get_max_threads();
+  s["wall_seconds"] = o.wall_seconds;
+  s["particle_steps_per_second"] =
+      o.wall_seconds > 0 ? double(sim.particles().size()) * double(o.steps) / o.wall_seconds : 0;
+  const auto& T = sim.stage_times();
+  s["stage_seconds"] = {{"search", T.search}, {"contacts", T.contacts}, {"walls", T.walls}, {"integrate", T.integrate}};
+  s["outputs"] = {{"snapshots", o.snapshots}, {"history_rows", o.history_rows}};
+  const Ledger L = sim.ledger();
+  s["energy"] = {{"time", sim.ledger_time()},
+                 {"kinetic_translation", L.kinetic_translation},
+                 {"kinetic_rotation", L.kinetic_rotation},
+                 {"strain", L.strain},
+                 {"potential", L.potential},
+                 {"dissipated_viscous", L.dissipated_viscous},
+                 {"dissipated_friction", L.dissipated_friction},
+                 {"dissipated_local", L.dissipated_local},
+                 {"wall_work", L.wall_work},
+                 {"total", L.total()}};
+  nlohmann::json r = nlohmann::json::object();
+  for (const auto& p : probes) r[p->name()] = p->results(sim);
+  s["results"] = r;
+  s["walls"] = walls_json(sim);
+  return s;
+}
+
+} // namespace rl

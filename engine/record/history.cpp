@@ -1,0 +1,52 @@
+#include "record/history.hpp"
+
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+#include "lab/probe.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+namespace rl {
+
+HistoryWriter::HistoryWriter(const std::string& path, const Simulation& sim,
+                             const std::vector<Probe*>& probes)
+    : probes_(probes) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  columns_ = {"step", "time", "kinetic_translation", "kinetic_rotation", "strain", "potential",
+              "dissipated_viscous", "dissipated_friction", "dissipated_local", "wall_work",
+              "ledger_total", "contacts"};
+  for (const auto& w : sim.walls()) {
+    for (const char* q : {"_fx", "_fy", "_fz", "_normal_force", "_stress", "_x", "_y", "_z", "_radius"})
+      columns_.push_back("wall_" + w.name + q);
+  }
+  for (auto* p : probes_) p->columns(columns_);
+  for (std::size_t c = 0; c < columns_.size(); ++c) std::fprintf(f_, c ? ",%s" : "%s", columns_[c].c_str());
+  std::fprintf(f_, "\n");
+  std::fflush(f_);
+}
+
+HistoryWriter::~HistoryWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void HistoryWriter::write(const Simulation& sim) {
+  const Ledger L = sim.ledger();
+  row_.clear();
+  row_ = {double(sim.steps()), sim.ledger_time(), L.kinetic_translation, L.kinetic_rotation,
+          L.strain, L.potential, L.dissipated_viscous, L.dissipated_friction, L.dissipated_local,
+          L.wall_work, L.total(), double(sim.touching_contacts())};
+  for (const auto& w : sim.walls()) {
+    row_.insert(row_.end(), {w.force.x, w.force.y, w.force.z, w.normal_force, w.stress(), w.point.x,
+                             w.point.y, w.point.z, w.radius});
+  }
+  for (auto* p : probes_) p->values(sim, row_);
+  std::fprintf(f_, "%.0f", row_[0]);
+  for (std::size_t c = 1; c < row_.size(); ++c) std::fprintf(f_, ",%.10g", row_[c]);
+  std::fprintf(f_, "\n");
+  std::fflush(f_);
+  ++rows_;
+}
+
+} // namespace rl

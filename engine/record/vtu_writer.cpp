@@ -1,0 +1,144 @@
+#include "record/vtu_writer.hpp"
+
+#include "core/simulation.hpp"
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace rl {
+
+namespace {
+
+// Collects data arrays for one VTK XML file: the XML references each by its offset into the
+// raw appended block (UInt64 byte count, then the bytes).
+class Appended {
+public:
+  template <class T>
+  std::string array(const char* type, const std::string& name, int comps, const std::vector<T>& v) {
+    std::ostringstream x;
+    x << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
+      << "\" format=\"appended\" offset=\"" << blob_.size() << "\"/>\n";
+    const std::uint64_t n = v.size() * sizeof(T);
+    blob_.append(reinterpret_cast<const char*>(&n), sizeof n);
+    blob_.append(reinterpret_cast<const char*>(v.data()), n);
+    return x.str();
+  }
+  const std::string& blob() const { return blob_; }
+
+private:
+  std::string blob_;
+};
+
+std::vector<double> flat(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& a : v) out.insert(out.end(), {a.x, a.y, a.z});
+  return out;
+}
+
+void write_file(const std::string& path, const std::string& xml_head, const std::string& xml_tail,
+                const Appended& data) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  f << xml_head << "<AppendedData encoding=\"raw\">\n_";
+  f.write(data.blob().data(), std::streamsize(data.blob().size()));
+  f << "\n</AppendedData>\n" << xml_tail;
+  if (!f) throw std::runtime_error("write failed: " + path);
+}
+
+const char* kHeader = "<?xml version=\"1.0\"?>\n<VTKFile type=\"%s\" version=\"1.0\" "
+                      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+
+std::string header(const char* type) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, kHeader, type);
+  return buf;
+}
+
+} // namespace
+
+void write_particles_vtu(const std::string& path, const Simulation& sim) {
+  const auto& P = sim.particles();
+  const std::size_t n = P.size();
+  Appended a;
+  std::ostringstream x;
+  x << header("UnstructuredGrid") << "<UnstructuredGrid>\n<FieldData>\n"
+    << a.array("Float64", "TIME", 1, std::vector<double>{sim.time()}) << "</FieldData>\n";
+  x << "<Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n << "\">\n<PointData>\n";
+  x << a.array("Int64", "id", 1, P.id);
+  x << a.array("Float64", "radius", 1, P.radius);
+  x << a.array("Int32", "material", 1, P.material);
+  std::vector<Vec3> v(n), w(n), u(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = sim.velocity(i);
+    w[i] = sim.angular_velocity(i);
+    u[i] = P.pos[i] - P.ref_pos[i];
+  }
+  x << a.array("Float64", "velocity", 3, flat(v));
+  x << a.array("Float64", "angular_velocity", 3, flat(w));
+  x << a.array("Float64", "displacement", 3, flat(u));
+  x << a.array("Float64", "force", 3, flat(P.force));
+  std::vector<std::int32_t> coord(n, 0);
+  const auto& C = sim.contacts();
+  for (std::size_t p = 0; p < C.size(); ++p)
+    if (C.touching[p]) ++coord[C.i[p]], ++coord[C.j[p]];
+  for (const auto& W : sim.wall_contacts())
+    for (std::size_t c = 0; c < W.particle.size(); ++c)
+      if (W.touching[c]) ++coord[W.particle[c]];
+  x << a.array("Int32", "coordination", 1, coord);
+  x << "</PointData>\n<Points>\n" << a.array("Float64", "Points", 3, flat(P.pos)) << "</Points>\n";
+  std::vector<std::int64_t> conn(n), offs(n);
+  for (std::size_t i = 0; i < n; ++i) conn[i] = std::int64_t(i), offs[i] = std::int64_t(i + 1);
+  x << "<Cells>\n" << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
+    << a.array("UInt8", "types", 1, std::vector<std::uint8_t>(n, 1 /* VTK_VERTEX */)) << "</Cells>\n";
+  x << "</Piece>\n</UnstructuredGrid>\n";
+  write_file(path, x.str(), "</VTKFile>\n", a);
+}
+
+void write_contacts_vtp(const std::string& path, const Simulation& sim) {
+  const auto& P = sim.particles();
+  const auto& C = sim.contacts();
+  std::vector<std::int64_t> conn, offs;
+  std::vector<double> fn, fs;
+  std::vector<std::uint8_t> bonded;
+  for (std::size_t p = 0; p < C.size(); ++p) {
+    if (!C.touching[p]) continue;
+    conn.push_back(C.i[p]);
+    conn.push_back(C.j[p]);
+    offs.push_back(std::int64_t(conn.size()));
+    fn.push_back(C.fn[p]);
+    const Vec3 d = normalized(P.pos[C.j[p]] - P.pos[C.i[p]]);
+    const Vec3 f = C.force[p];
+    fs.push_back(norm(f - d * dot(f, d)));
+    bonded.push_back(0);
+  }
+  Appended a;
+  std::ostringstream x;
+  x << header("PolyData") << "<PolyData>\n<FieldData>\n"
+    << a.array("Float64", "TIME", 1, std::vector<double>{sim.time()}) << "</FieldData>\n";
+  x << "<Piece NumberOfPoints=\"" << P.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << offs.size()
+    << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  x << "<CellData>\n" << a.array("Float64", "normal_force", 1, fn) << a.array("Float64", "shear_force", 1, fs)
+    << a.array("UInt8", "bonded", 1, bonded) << "</CellData>\n";
+  x << "<Points>\n" << a.array("Float64", "Points", 3, flat(P.pos)) << "</Points>\n";
+  x << "<Lines>\n" << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
+    << "</Lines>\n</Piece>\n</PolyData>\n";
+  write_file(path, x.str(), "</VTKFile>\n", a);
+}
+
+void PvdWriter::add(double time, const std::string& file) {
+  entries_.emplace_back(time, file);
+  std::ofstream f(path_);
+  if (!f) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+  f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  f.precision(12);
+  for (const auto& [t, name] : entries_)
+    f << "<DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
+  f << "</Collection>\n</VTKFile>\n";
+}
+
+} // namespace rl

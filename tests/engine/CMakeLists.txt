@@ -1,0 +1,12 @@
+add_executable(test_engine
+  test_contact_linear.cpp
+  test_walls.cpp
+  test_neighbour_list.cpp
+  test_simulation.cpp
+  test_scenario.cpp
+  test_verify_samples.cpp
+)
+target_link_libraries(test_engine PRIVATE rocklab_engine rocklab_scenario GTest::gtest_main)
+target_compile_definitions(test_engine PRIVATE ROCKLAB_SAMPLES="${PROJECT_SOURCE_DIR}/samples"
+                                                ROCKLAB_BIN="$<TARGET_FILE:rocklab>")
+gtest_discover_tests(test_engine PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
