@@ -19,8 +19,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 } // namespace
 
-FitQuality evaluate_fit(const ShModel& s, const TriMesh& mesh, const MassProperties& mm, const RayCaster& rc,
-                        const std::string& method) {
+FitQuality evaluate_fit(const ShModel& s, const TriMesh& mesh, const MassProperties& mm,
+                        const RayCaster& rc, const std::string& method) {
   FitQuality q;
   q.method = method;
   const MassProperties sm = sh_mass_properties(s);
@@ -60,7 +60,8 @@ Reconstruction reconstruct(const std::string& path, const ReconstructOptions& op
   return reconstruct_mesh(load_mesh(path, opt.scale), path, opt);
 }
 
-Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name, const ReconstructOptions& opt) {
+Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name,
+                                const ReconstructOptions& opt) {
   if (opt.degree < 0 || opt.degree > 60)
     throw GeometryError(name + ": SH degree must be in [0, 60], got " + std::to_string(opt.degree));
   Reconstruction r;
@@ -77,32 +78,57 @@ Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name, const Rec
   r.star = star_shape_test(rc, Eigen::Vector3d::Zero(), 64);
 
   const int L = opt.degree;
-  if (r.star.star_shaped) {
-    // Quadrature fit: ray-cast r on a Gauss-Legendre x uniform-phi grid and project.
-    const int nt = opt.quad_n_theta > 0 ? opt.quad_n_theta : std::max(64, 4 * (L + 1));
+  const double L_eq = std::cbrt(r.mesh_mass.volume);
+  r.radial_envelope = !r.star.star_shaped && r.star.missed_rays == 0 &&
+                      r.star.multi_hit_share <= opt.envelope_max_share &&
+                      r.star.max_fold_depth <= opt.envelope_max_fold * L_eq;
+  if (r.star.star_shaped || r.radial_envelope) {
+    // Quadrature fit: ray-cast r on a Gauss-Legendre x uniform-phi grid and project. 128 nodes
+    // in theta: the projection of the faceted scan has converged there (aliasing < 1e-4 in V).
+    const int nt = opt.quad_n_theta > 0 ? opt.quad_n_theta : std::max(128, 4 * (L + 1));
     auto t0 = std::chrono::steady_clock::now();
     const SphereGrid g(nt, 2 * nt);
     const std::vector<double> radii = cast_radii(rc, Eigen::Vector3d::Zero(), g);
     r.model = fit_radial_quadrature(g, radii, L);
     const double tq = seconds_since(t0);
-    r.quality = evaluate_fit(r.model, r.mesh, r.mesh_mass, rc, "quadrature (ray-cast r on Gauss-Legendre grid)");
+    r.quality = evaluate_fit(r.model, r.mesh, r.mesh_mass, rc,
+                             r.radial_envelope
+                                 ? "quadrature, outer envelope (ray-cast r on Gauss-Legendre grid)"
+                                 : "quadrature (ray-cast r on Gauss-Legendre grid)");
     r.quality.seconds = tq;
     if (opt.compare) {
       t0 = std::chrono::steady_clock::now();
       try {
         const ShModel lsq = fit_radial_lsq(r.mesh.vertices, L);
         const double t1 = seconds_since(t0);
-        r.comparison.push_back(evaluate_fit(lsq, r.mesh, r.mesh_mass, rc, "least squares on vertices (Eq. 17)"));
+        r.comparison.push_back(
+            evaluate_fit(lsq, r.mesh, r.mesh_mass, rc, "least squares on vertices (Eq. 17)"));
         r.comparison.back().seconds = t1;
         t0 = std::chrono::steady_clock::now();
         const std::vector<double> w = vertex_solid_angles(r.mesh);
         const ShModel wl = fit_radial_lsq(r.mesh.vertices, L, &w);
         const double t2 = seconds_since(t0);
-        r.comparison.push_back(evaluate_fit(wl, r.mesh, r.mesh_mass, rc, "solid-angle weighted least squares"));
+        r.comparison.push_back(
+            evaluate_fit(wl, r.mesh, r.mesh_mass, rc, "solid-angle weighted least squares"));
         r.comparison.back().seconds = t2;
       } catch (const GeometryError& e) {
         FitQuality q;
         q.method = std::string("least squares not possible: ") + e.what();
+        r.comparison.push_back(q);
+      }
+      // The thesis's Cartesian form on a sphere map, for the comparison table.
+      try {
+        t0 = std::chrono::steady_clock::now();
+        const std::vector<Eigen::Vector3d> u =
+            spherical_parameterization(r.mesh, Eigen::Vector3d::Zero());
+        const ShModel c = fit_cartesian_lsq(u, r.mesh.vertices, L);
+        const double t3 = seconds_since(t0);
+        r.comparison.push_back(evaluate_fit(c, r.mesh, r.mesh_mass, rc,
+                                            "Cartesian least squares on a sphere map (Eq. 17)"));
+        r.comparison.back().seconds = t3;
+      } catch (const GeometryError& e) {
+        FitQuality q;
+        q.method = std::string("Cartesian fit not possible: ") + e.what();
         r.comparison.push_back(q);
       }
     }
@@ -110,8 +136,10 @@ Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name, const Rec
     // Not star-shaped: the thesis's Cartesian form S(theta, phi) (Eq. 13, matrix form Eq. 17)
     // on a sphere parameterisation, which exists only for genus 0.
     std::ostringstream why;
-    why << name << ": not star-shaped from its centroid (" << r.star.multi_hit_rays << " of " << r.star.rays
-        << " rays, " << 100.0 * r.star.multi_hit_share << "%, cross the surface more than once)";
+    why << name << ": not star-shaped from its centroid (" << r.star.multi_hit_rays << " of "
+        << r.star.rays << " rays, " << 100.0 * r.star.multi_hit_share
+        << "% of the solid angle, cross the surface more than once; folds up to "
+        << 1e3 * r.star.max_fold_depth << " mm deep)";
     std::vector<Eigen::Vector3d> u;
     try {
       u = spherical_parameterization(r.mesh, Eigen::Vector3d::Zero());
@@ -121,7 +149,8 @@ Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name, const Rec
     auto t0 = std::chrono::steady_clock::now();
     r.model = fit_cartesian_lsq(u, r.mesh.vertices, L);
     const double t = seconds_since(t0);
-    r.quality = evaluate_fit(r.model, r.mesh, r.mesh_mass, rc, "Cartesian least squares on a sphere map (Eq. 17)");
+    r.quality = evaluate_fit(r.model, r.mesh, r.mesh_mass, rc,
+                             "Cartesian least squares on a sphere map (Eq. 17)");
     r.quality.seconds = t;
   }
   r.sh_mass = sh_mass_properties(r.model);
@@ -140,7 +169,8 @@ nlohmann::json write_block(const ShModel& s, const std::string& dir, const Block
   // SH solid, not of the spheres and not of the mesh).
   const Placement P = standard_placement(sm);
   auto to_body_sph = [&](std::vector<Sphere> v) {
-    for (auto& x : v) x.c = P.apply(x.c);
+    for (auto& x : v)
+      x.c = P.apply(x.c);
     return v;
   };
 
@@ -161,11 +191,13 @@ nlohmann::json write_block(const ShModel& s, const std::string& dir, const Block
   const Eigen::Matrix3d Ib = P.rotation.transpose() * sm.inertia * P.rotation;
   block["inertia_per_unit_density"] = to_json(Ib);
   block["principal_moments_per_unit_density"] = to_json(sm.principal_moments);
-  block["frame"] = "standard placement of the SH body: centroid at the origin, principal axes along x,y,z "
-                   "(ascending moments)";
-  block["sh_frame"] = {{"note", "x_body = R^T (x_sh - c): evaluate coefficients.json in the SH frame"},
-                       {"c", to_json(P.centroid)},
-                       {"R", to_json(P.rotation)}};
+  block["frame"] =
+      "standard placement of the SH body: centroid at the origin, principal axes along x,y,z "
+      "(ascending moments)";
+  block["sh_frame"] = {
+      {"note", "x_body = R^T (x_sh - c): evaluate coefficients.json in the SH frame"},
+      {"c", to_json(P.centroid)},
+      {"R", to_json(P.rotation)}};
   block["surface"] = opt.surface_name;
   if (opt.clump) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -173,9 +205,15 @@ nlohmann::json write_block(const ShModel& s, const std::string& dir, const Block
     const double t = seconds_since(t0);
     const FillMetrics fm = fill_metrics(body, clump);
     write_spheres_csv(to_body_sph(clump), (fs::path(dir) / "clump_spheres.csv").string());
-    rep["clump"] = {{"file", "clump_spheres.csv"}, {"spheres", fm.spheres}, {"covered_fraction", fm.covered_fraction},
-                    {"outside_fraction", fm.outside_fraction}, {"mean_gap_m", fm.mean_gap},
-                    {"max_gap_m", fm.max_gap}, {"r_min_m", fm.r_min}, {"r_max_m", fm.r_max}, {"seconds", t}};
+    rep["clump"] = {{"file", "clump_spheres.csv"},
+                    {"spheres", fm.spheres},
+                    {"covered_fraction", fm.covered_fraction},
+                    {"outside_fraction", fm.outside_fraction},
+                    {"mean_gap_m", fm.mean_gap},
+                    {"max_gap_m", fm.max_gap},
+                    {"r_min_m", fm.r_min},
+                    {"r_max_m", fm.r_max},
+                    {"seconds", t}};
     block["clump_spheres"] = "clump_spheres.csv";
   }
   if (opt.packed) {
@@ -184,13 +222,20 @@ nlohmann::json write_block(const ShModel& s, const std::string& dir, const Block
     const double t = seconds_since(t0);
     const FillMetrics fm = fill_metrics(body, packed);
     write_spheres_csv(to_body_sph(packed), (fs::path(dir) / "packed_spheres.csv").string());
-    rep["packed"] = {{"file", "packed_spheres.csv"}, {"spheres", fm.spheres}, {"covered_fraction", fm.covered_fraction},
-                     {"outside_fraction", fm.outside_fraction}, {"mean_gap_m", fm.mean_gap},
-                     {"max_gap_m", fm.max_gap}, {"d_min_m", 2 * fm.r_min}, {"d_max_m", 2 * fm.r_max},
-                     {"mean_contacts", fm.mean_contacts}, {"seconds", t}};
+    rep["packed"] = {{"file", "packed_spheres.csv"},
+                     {"spheres", fm.spheres},
+                     {"covered_fraction", fm.covered_fraction},
+                     {"outside_fraction", fm.outside_fraction},
+                     {"mean_gap_m", fm.mean_gap},
+                     {"max_gap_m", fm.max_gap},
+                     {"d_min_m", 2 * fm.r_min},
+                     {"d_max_m", 2 * fm.r_max},
+                     {"mean_contacts", fm.mean_contacts},
+                     {"seconds", t}};
     block["packed_spheres"] = "packed_spheres.csv";
   }
-  block["mass_note"] = "mass and inertia are those of the SH body times the density; not the sum of the spheres";
+  block["mass_note"] =
+      "mass and inertia are those of the SH body times the density; not the sum of the spheres";
   write_json(block, (fs::path(dir) / "block.json").string());
   rep["block"] = block;
   return rep;
@@ -198,31 +243,50 @@ nlohmann::json write_block(const ShModel& s, const std::string& dir, const Block
 
 nlohmann::json report_json(const Reconstruction& r) {
   auto q = [](const FitQuality& f) {
-    return nlohmann::json{{"method", f.method}, {"volume_m3", f.volume}, {"area_m2", f.area},
-                          {"volume_error", f.dV}, {"area_error", f.dA}, {"rms_error_m", f.rms},
-                          {"max_error_m", f.max}, {"rms_error_rel_V13", f.rms_rel}, {"fit_seconds", f.seconds}};
+    return nlohmann::json{{"method", f.method},      {"volume_m3", f.volume},
+                          {"area_m2", f.area},       {"volume_error", f.dV},
+                          {"area_error", f.dA},      {"rms_error_m", f.rms},
+                          {"max_error_m", f.max},    {"rms_error_rel_V13", f.rms_rel},
+                          {"fit_seconds", f.seconds}};
   };
   nlohmann::json j;
   j["input"] = r.file;
   const MeshReport& m = r.mesh_report;
-  j["mesh"] = {{"input_vertices", m.input_vertices}, {"input_faces", m.input_faces},
-               {"vertices", m.output_vertices}, {"faces", m.output_faces},
-               {"merged_vertices", m.merged_vertices}, {"degenerate_faces", m.degenerate_faces},
-               {"non_manifold_edges", m.non_manifold_edges}, {"reoriented_faces", m.reoriented_faces},
-               {"inverted", m.inverted}, {"holes", m.holes}, {"holes_filled", m.holes_filled},
-               {"self_intersections", m.self_intersections}, {"components", m.components},
-               {"genus", m.genus}, {"notes", m.notes},
-               {"volume_m3", r.mesh_mass.volume}, {"area_m2", r.mesh_mass.area},
-               {"principal_moments_per_unit_density", to_json(r.mesh_mass.principal_moments)},
-               {"placement", {{"centroid", to_json(r.placement.centroid)}, {"rotation", to_json(r.placement.rotation)}}}};
-  j["star_shape"] = {{"rays", r.star.rays}, {"multi_hit_rays", r.star.multi_hit_rays},
-                     {"multi_hit_share", r.star.multi_hit_share}, {"star_shaped", r.star.star_shaped}};
+  j["mesh"] = {
+      {"input_vertices", m.input_vertices},
+      {"input_faces", m.input_faces},
+      {"vertices", m.output_vertices},
+      {"faces", m.output_faces},
+      {"merged_vertices", m.merged_vertices},
+      {"degenerate_faces", m.degenerate_faces},
+      {"non_manifold_edges", m.non_manifold_edges},
+      {"reoriented_faces", m.reoriented_faces},
+      {"inverted", m.inverted},
+      {"holes", m.holes},
+      {"holes_filled", m.holes_filled},
+      {"self_intersections", m.self_intersections},
+      {"components", m.components},
+      {"genus", m.genus},
+      {"notes", m.notes},
+      {"volume_m3", r.mesh_mass.volume},
+      {"area_m2", r.mesh_mass.area},
+      {"principal_moments_per_unit_density", to_json(r.mesh_mass.principal_moments)},
+      {"placement",
+       {{"centroid", to_json(r.placement.centroid)}, {"rotation", to_json(r.placement.rotation)}}}};
+  j["star_shape"] = {{"rays", r.star.rays},
+                     {"multi_hit_rays", r.star.multi_hit_rays},
+                     {"multi_hit_share_of_solid_angle", r.star.multi_hit_share},
+                     {"max_fold_depth_m", r.star.max_fold_depth},
+                     {"star_shaped", r.star.star_shaped},
+                     {"radial_fit_of_outer_envelope", r.radial_envelope}};
   j["degree"] = r.model.degree;
   j["fit"] = q(r.quality);
   j["comparison"] = nlohmann::json::array();
-  for (const auto& c : r.comparison) j["comparison"].push_back(q(c));
+  for (const auto& c : r.comparison)
+    j["comparison"].push_back(q(c));
   j["descriptors"] = sh_descriptors(r.model);
-  const Eigen::Vector3d dI = (r.sh_mass.principal_moments.array() / r.mesh_mass.principal_moments.array() - 1).matrix();
+  const Eigen::Vector3d dI =
+      (r.sh_mass.principal_moments.array() / r.mesh_mass.principal_moments.array() - 1).matrix();
   j["sh_body"] = {{"volume_m3", r.sh_mass.volume},
                   {"centroid_offset_m", to_json(r.sh_mass.centroid)},
                   {"principal_moments_per_unit_density", to_json(r.sh_mass.principal_moments)},

@@ -19,36 +19,43 @@ namespace rl::geom {
 struct FitQuality {
   std::string method;
   double volume = 0, area = 0;
-  double dV = 0, dA = 0;        // relative to the mesh
-  double rms = 0, max = 0;      // radial error (radial fits) or surface distance (Cartesian), m
-  double rms_rel = 0;           // rms / V^(1/3)
-  double seconds = 0;           // fit time (ray casting + solve/projection)
+  double dV = 0, dA = 0;   // relative to the mesh
+  double rms = 0, max = 0; // radial error (radial fits) or surface distance (Cartesian), m
+  double rms_rel = 0;      // rms / V^(1/3)
+  double seconds = 0;      // fit time (ray casting + solve/projection)
 };
 
 struct ReconstructOptions {
   int degree = 15;
-  double scale = 1.0;           // mesh units -> metres
+  double scale = 1.0; // mesh units -> metres
   RepairOptions repair;
-  int quad_n_theta = 0;         // quadrature-fit grid; 0 = max(64, 4 (degree + 1))
-  bool compare = true;          // also run the vertex least-squares fits for the report
+  int quad_n_theta = 0; // quadrature-fit grid; 0 = max(64, 4 (degree + 1))
+  bool compare = true;  // also run the vertex least-squares fits for the report
+  // A scan with tiny overhangs (a few rays crossing three times) is fitted in the radial form
+  // on its outer envelope when the multi-hit share of the solid angle and the fold depth are
+  // below these; the report says so. Set both to 0 to demand strict star-shape.
+  double envelope_max_share = 0.005;
+  double envelope_max_fold = 0.02; // relative to V^(1/3)
 };
 
 struct Reconstruction {
   std::string file;
   MeshReport mesh_report;
-  Placement placement;          // input frame -> standard placement
-  TriMesh mesh;                 // cleaned, in the standard placement
-  MassProperties mesh_mass;     // of `mesh`
+  Placement placement;      // input frame -> standard placement
+  TriMesh mesh;             // cleaned, in the standard placement
+  MassProperties mesh_mass; // of `mesh`
   StarShapeReport star;
+  bool radial_envelope = false; // radial fit of the outer envelope of a nearly star-shaped body
   int genus = 0;
-  ShModel model;                // the chosen fit
-  FitQuality quality;           // of the chosen fit
+  ShModel model;      // the chosen fit
+  FitQuality quality; // of the chosen fit
   std::vector<FitQuality> comparison;
   MassProperties sh_mass;
 };
 
 Reconstruction reconstruct(const std::string& mesh_path, const ReconstructOptions& opt = {});
-Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name, const ReconstructOptions& opt = {});
+Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name,
+                                const ReconstructOptions& opt = {});
 
 // Quality of a fit against a mesh in the SH frame (radial: RMS of r_SH - r_mesh over
 // solid angle on an independent grid; Cartesian: area-weighted distance to the mesh).
@@ -59,7 +66,7 @@ struct BlockOptions {
   bool packed = true, clump = true;
   PackedOptions packed_opt;
   ClumpOptions clump_opt;
-  int surface_level = 5;         // icosphere level of sh_surface.stl
+  int surface_level = 5; // icosphere level of sh_surface.stl
   std::string surface_name = "sh_surface.stl";
 };
 

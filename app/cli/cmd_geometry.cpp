@@ -29,7 +29,8 @@ struct FillArgs {
 void add_fill_options(CLI::App* c, FillArgs& f) {
   c->add_option("--dmin", f.d_min, "smallest packed-sphere diameter, m")->capture_default_str();
   c->add_option("--dmax", f.d_max, "largest packed-sphere diameter, m")->capture_default_str();
-  c->add_option("--clump-spheres", f.clump_spheres, "most spheres in the compact clump")->capture_default_str();
+  c->add_option("--clump-spheres", f.clump_spheres, "most spheres in the compact clump")
+      ->capture_default_str();
   c->add_option("--surface-format", f.surface, "SH surface file: stl or obj")
       ->check(CLI::IsMember({"stl", "obj"}))
       ->capture_default_str();
@@ -47,8 +48,8 @@ geom::BlockOptions block_options(const FillArgs& f) {
   return b;
 }
 
-void run_reconstruct(const std::string& mesh, int degree, double scale, bool strict, std::size_t max_hole,
-                     const std::string& out, const FillArgs& fill) {
+void run_reconstruct(const std::string& mesh, int degree, double scale, bool strict,
+                     std::size_t max_hole, const std::string& out, const FillArgs& fill) {
   try {
     geom::ReconstructOptions opt;
     opt.degree = degree;
@@ -59,31 +60,38 @@ void run_reconstruct(const std::string& mesh, int degree, double scale, bool str
     nlohmann::json rep = geom::report_json(r);
     nlohmann::json extra = {{"source", mesh}, {"fit", r.quality.method}};
     const nlohmann::json blk = geom::write_block(r.model, out, block_options(fill), extra);
-    for (auto it = blk.begin(); it != blk.end(); ++it) rep[it.key()] = it.value();
+    for (auto it = blk.begin(); it != blk.end(); ++it)
+      rep[it.key()] = it.value();
     geom::write_json(rep, (std::filesystem::path(out) / "report.json").string());
     std::printf("%s: %s; %zu of %zu rays hit more than once (%s)\n", mesh.c_str(),
                 r.mesh_report.summary().c_str(), r.star.multi_hit_rays, r.star.rays,
                 r.star.star_shaped ? "star-shaped" : "not star-shaped");
-    std::printf("degree %d %s: dV %+.4f%%  dA %+.3f%%  RMS %.3e of V^(1/3)\n", degree, r.quality.method.c_str(),
-                100 * r.quality.dV, 100 * r.quality.dA, r.quality.rms_rel);
+    std::printf("degree %d %s: dV %+.4f%%  dA %+.3f%%  RMS %.3e of V^(1/3)\n", degree,
+                r.quality.method.c_str(), 100 * r.quality.dV, 100 * r.quality.dA,
+                r.quality.rms_rel);
     for (const auto& c : r.comparison)
-      std::printf("  compare %s: dV %+.4f%%  dA %+.3f%%  RMS %.3e\n", c.method.c_str(), 100 * c.dV, 100 * c.dA,
-                  c.rms_rel);
+      std::printf("  compare %s: dV %+.4f%%  dA %+.3f%%  RMS %.3e\n", c.method.c_str(), 100 * c.dV,
+                  100 * c.dA, c.rms_rel);
     if (blk.contains("clump"))
-      std::printf("clump: %d spheres, %.1f%% covered, mean gap %.2f mm\n", blk["clump"]["spheres"].get<int>(),
-                  100 * blk["clump"]["covered_fraction"].get<double>(), 1e3 * blk["clump"]["mean_gap_m"].get<double>());
+      std::printf("clump: %d spheres, %.1f%% covered, mean gap %.2f mm\n",
+                  blk["clump"]["spheres"].get<int>(),
+                  100 * blk["clump"]["covered_fraction"].get<double>(),
+                  1e3 * blk["clump"]["mean_gap_m"].get<double>());
     if (blk.contains("packed"))
-      std::printf("packed: %d spheres, %.1f%% covered, mean gap %.2f mm\n", blk["packed"]["spheres"].get<int>(),
+      std::printf("packed: %d spheres, %.1f%% covered, mean gap %.2f mm\n",
+                  blk["packed"]["spheres"].get<int>(),
                   100 * blk["packed"]["covered_fraction"].get<double>(),
                   1e3 * blk["packed"]["mean_gap_m"].get<double>());
-    std::printf("wrote %s/{report.json, block.json, coefficients.json, %s, clump_spheres.csv, packed_spheres.csv}\n",
+    std::printf("wrote %s/{report.json, block.json, coefficients.json, %s, clump_spheres.csv, "
+                "packed_spheres.csv}\n",
                 out.c_str(), ("sh_surface." + fill.surface).c_str());
   } catch (const geom::GeometryError& e) {
     throw std::runtime_error(std::string("reconstruct: ") + e.what());
   }
 }
 
-void run_blocks(const std::string& from, int count, std::uint64_t seed, const std::string& out, const FillArgs& fill) {
+void run_blocks(const std::string& from, int count, std::uint64_t seed, const std::string& out,
+                const FillArgs& fill) {
   try {
     if (count < 1) throw geom::GeometryError("--count must be at least 1");
     const geom::ShModel ref = geom::read_coefficients(from);
@@ -101,13 +109,16 @@ void run_blocks(const std::string& from, int count, std::uint64_t seed, const st
       const std::string dir = (std::filesystem::path(out) / name).string();
       FillArgs f = fill;
       f.seed = s;
-      nlohmann::json rep = geom::write_block(blk, dir, block_options(f), {{"random_from", from}, {"seed", s}});
+      nlohmann::json rep =
+          geom::write_block(blk, dir, block_options(f), {{"random_from", from}, {"seed", s}});
       rep["dir"] = name;
       geom::write_json(rep, (std::filesystem::path(dir) / "report.json").string());
-      summary["blocks"].push_back(
-          {{"dir", name}, {"seed", s}, {"volume_m3", rep["block"]["volume"]}, {"area_m2", rep["block"]["surface_area"]}});
-      std::printf("%s: V = %.4e m^3, A = %.4e m^2\n", dir.c_str(), rep["block"]["volume"].get<double>(),
-                  rep["block"]["surface_area"].get<double>());
+      summary["blocks"].push_back({{"dir", name},
+                                   {"seed", s},
+                                   {"volume_m3", rep["block"]["volume"]},
+                                   {"area_m2", rep["block"]["surface_area"]}});
+      std::printf("%s: V = %.4e m^3, A = %.4e m^2\n", dir.c_str(),
+                  rep["block"]["volume"].get<double>(), rep["block"]["surface_area"].get<double>());
     }
     geom::write_json(summary, (std::filesystem::path(out) / "blocks.json").string());
   } catch (const geom::GeometryError& e) {
@@ -130,14 +141,20 @@ void register_geometry(CLI::App& app) {
   CLI::App* rec = app.add_subcommand(
       "reconstruct", "scan -> clean -> spherical harmonics -> filled block (thesis ch. IV)");
   rec->add_option("mesh", ra->mesh, "scanned mesh (STL, OBJ, PLY, OFF, glTF)")->required();
-  rec->add_option("--degree,-n", ra->degree, "SH degree")->check(CLI::Range(0, 60))->capture_default_str();
+  rec->add_option("--degree,-n", ra->degree, "SH degree")
+      ->check(CLI::Range(0, 60))
+      ->capture_default_str();
   rec->add_option("--out,-o", ra->out, "output directory")->required();
-  rec->add_option("--scale", ra->scale, "mesh units to metres (e.g. 0.001 for mm)")->capture_default_str();
+  rec->add_option("--scale", ra->scale, "mesh units to metres (e.g. 0.001 for mm)")
+      ->capture_default_str();
   rec->add_flag("--strict", ra->strict, "refuse any defective mesh instead of repairing it");
-  rec->add_option("--max-hole-edges", ra->max_hole, "largest hole (boundary edges) to fill")->capture_default_str();
+  rec->add_option("--max-hole-edges", ra->max_hole, "largest hole (boundary edges) to fill")
+      ->capture_default_str();
   rec->add_option("--seed", ra->fill.seed, "seed of the packed fill")->capture_default_str();
   add_fill_options(rec, ra->fill);
-  rec->callback([ra] { run_reconstruct(ra->mesh, ra->degree, ra->scale, ra->strict, ra->max_hole, ra->out, ra->fill); });
+  rec->callback([ra] {
+    run_reconstruct(ra->mesh, ra->degree, ra->scale, ra->strict, ra->max_hole, ra->out, ra->fill);
+  });
 
   struct BlkArgs {
     std::string from, out;
@@ -146,7 +163,8 @@ void register_geometry(CLI::App& app) {
     FillArgs fill;
   };
   auto ba = std::make_shared<BlkArgs>();
-  CLI::App* blk = app.add_subcommand("blocks", "random blocks with the descriptors of given SH coefficients (Fig. 8)");
+  CLI::App* blk = app.add_subcommand(
+      "blocks", "random blocks with the descriptors of given SH coefficients (Fig. 8)");
   blk->add_option("--from", ba->from, "coefficients.json (radial)")->required();
   blk->add_option("--count,-k", ba->count, "number of blocks")->capture_default_str();
   blk->add_option("--seed,-s", ba->seed, "random seed")->capture_default_str();

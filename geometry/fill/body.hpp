@@ -44,9 +44,15 @@ struct DistanceGrid {
   int nx = 0, ny = 0, nz = 0;
   std::vector<float> dist; // > 0 inside (distance to surface), -1 outside
   std::size_t index(int i, int j, int k) const { return (std::size_t(k) * ny + j) * nx + i; }
-  Eigen::Vector3d centre(int i, int j, int k) const { return origin + h * Eigen::Vector3d(i, j, k); }
+  Eigen::Vector3d centre(int i, int j, int k) const {
+    return origin + h * Eigen::Vector3d(i, j, k);
+  }
   std::size_t inside_count = 0;
 };
-DistanceGrid make_distance_grid(const Body& body, double h);
+// exact = true: distance of every inside voxel centre to the SH surface mesh (AABB tree).
+// exact = false: Euclidean distance transform to the nearest outside voxel centre minus h/2
+// (error about h/2, but O(N) and ~100x faster); refine the voxels that matter with
+// Body::distance().
+DistanceGrid make_distance_grid(const Body& body, double h, bool exact = true);
 
 } // namespace rl::geom

@@ -9,10 +9,40 @@ std::vector<Sphere> compact_clump(const Body& body, const ClumpOptions& opt) {
   const MassProperties mp = sh_mass_properties(body.model());
   const double L = std::cbrt(mp.volume);
   const double h = opt.voxel > 0 ? opt.voxel : L / 50;
-  const double prot = opt.protrusion >= 0 ? opt.protrusion : h;
+  const double prot = std::max(0.0, opt.protrusion);
   const double rmin = opt.min_radius > 0 ? opt.min_radius : 1.5 * h;
-  const DistanceGrid g = make_distance_grid(body, h);
+  DistanceGrid g = make_distance_grid(body, h, false);
   if (g.inside_count == 0) throw GeometryError("compact clump: the body has no voxel inside");
+  // Candidates: voxels near the medial axis, where the distance field stops growing in every
+  // direction (slope < 0.8 towards each of the 26 neighbours). A maximal ball elsewhere is
+  // contained in a larger one next to it, so it never wins the greedy step. Their distances are
+  // then made exact (AABB tree), the rest keep the transform's value (used for coverage only).
+  std::vector<int> cand_vox;
+  for (int k = 1; k < g.nz - 1; ++k)
+    for (int j = 1; j < g.ny - 1; ++j)
+      for (int i = 1; i < g.nx - 1; ++i) {
+        const float d = g.dist[g.index(i, j, k)];
+        if (d < 0) continue;
+        bool ridge = true;
+        for (int dk = -1; dk <= 1 && ridge; ++dk)
+          for (int dj = -1; dj <= 1 && ridge; ++dj)
+            for (int di = -1; di <= 1 && ridge; ++di) {
+              if (!di && !dj && !dk) continue;
+              const float dn = g.dist[g.index(i + di, j + dj, k + dk)];
+              const double len = h * std::sqrt(double(di * di + dj * dj + dk * dk));
+              if (dn - d > 0.8 * len) ridge = false;
+            }
+        if (ridge) cand_vox.push_back(int(g.index(i, j, k)));
+      }
+  std::vector<float> exact(cand_vox.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(cand_vox.size()); ++c) {
+    const int v = cand_vox[c];
+    const int i = v % g.nx, j = (v / g.nx) % g.ny, k = v / (g.nx * g.ny);
+    exact[c] = float(body.distance(g.centre(i, j, k)));
+  }
+  for (std::size_t c = 0; c < cand_vox.size(); ++c)
+    g.dist[cand_vox[c]] = exact[c];
 
   std::vector<char> covered(g.dist.size(), 0);
   // Candidate balls at every inside voxel; the bound on the gain is the ball's voxel count.
@@ -24,10 +54,10 @@ std::vector<Sphere> compact_clump(const Body& body, const ClumpOptions& opt) {
   };
   const double cell = h * h * h;
   std::priority_queue<Cand> heap;
-  for (std::size_t v = 0; v < g.dist.size(); ++v)
+  for (int v : cand_vox)
     if (g.dist[v] + prot >= rmin) {
       const double r = g.dist[v] + prot;
-      heap.push({4.18879020478639 * r * r * r / cell, int(v), -1});
+      heap.push({4.18879020478639 * r * r * r / cell, v, -1});
     }
   auto ijk = [&](int v, int& i, int& j, int& k) {
     i = v % g.nx;

@@ -10,24 +10,25 @@
 namespace rl::geom {
 
 struct PackedOptions {
-  double d_min = 0.010;   // m (thesis: 10-16.6 mm for a ~0.1 m block)
-  double d_max = 0.0166;  // m
+  double d_min = 0.010;  // m (thesis: 10-16.6 mm for a ~0.1 m block)
+  double d_max = 0.0166; // m
   std::uint64_t seed = 1;
-  int attempts = 400;     // random placements tried per sphere before giving up on that size
+  bool outside_in = true; // visit candidates from the surface inwards (false: random order)
   double voxel = 0;       // candidate grid spacing; 0 = d_min / 5
 };
 
-// Random sequential addition inside the body (spheres wholly inside, no overlaps), largest
-// first, then each sphere grows until it touches a neighbour, the surface or d_max/2: every
-// sphere ends up in contact, which the engine's parallel bonds need.
+// Sequential addition inside the body (spheres wholly inside, no overlaps): candidate centres
+// on a fine grid, visited from the surface inwards, each sphere shrunk to fit its free space
+// (never below d_min); then each sphere grows until it touches a neighbour, the surface or
+// d_max/2, so every sphere is in contact, which the engine's parallel bonds need.
 std::vector<Sphere> packed_fill(const Body& body, const PackedOptions& opt = {});
 
 struct ClumpOptions {
   int max_spheres = 100;
   double target_fraction = 0.97; // stop early once this share of the voxels is covered
   double voxel = 0;              // 0 = V^(1/3) / 50
-  double protrusion = -1;        // allowed radius beyond the surface distance; <0 = 1 voxel
-  double min_radius = 0;         // 0 = 1.5 voxels
+  double protrusion = 0; // radius allowed beyond the surface distance, m (0: union inside the body)
+  double min_radius = 0; // 0 = 1.5 voxels
 };
 
 // Greedy set cover on a distance grid: candidates are maximal inscribed balls (centre at a
@@ -38,10 +39,10 @@ std::vector<Sphere> compact_clump(const Body& body, const ClumpOptions& opt = {}
 struct FillMetrics {
   std::size_t spheres = 0;
   double r_min = 0, r_max = 0;
-  double covered_fraction = 0;  // share of the body's volume inside the sphere union
-  double outside_fraction = 0;  // union volume outside the body / body volume
+  double covered_fraction = 0;      // share of the body's volume inside the sphere union
+  double outside_fraction = 0;      // union volume outside the body / body volume
   double mean_gap = 0, max_gap = 0; // SH surface to sphere union (area-weighted mean), m
-  double mean_contacts = 0;     // neighbours within 1% of the mean radius (packings)
+  double mean_contacts = 0;         // neighbours within 1% of the mean radius (packings)
 };
 
 // Coverage on a grid of spacing h (0 = V^(1/3)/100), gaps on the SH quadrature points.

@@ -23,7 +23,8 @@ FillMetrics fill_metrics(const Body& body, const std::vector<Sphere>& s, double 
   }
   m.r_max = rmax;
   SphereHash hash(lo, hi, std::max(h, rmax));
-  for (std::size_t i = 0; i < s.size(); ++i) hash.insert(int(i), s[i]);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    hash.insert(int(i), s[i]);
   auto in_union = [&](const Eigen::Vector3d& p) {
     bool in = false;
     hash.visit(p, 0, [&](int id) {
@@ -59,12 +60,15 @@ FillMetrics fill_metrics(const Body& body, const std::vector<Sphere>& s, double 
     // Area element |S_t x S_p| by central differences (cheap, adequate for a weight).
     const double e = 1e-5;
     const Eigen::Vector3d St = (body.model().point(b, g.theta(i) + e, g.phi(i)) -
-                                body.model().point(b, g.theta(i) - e, g.phi(i))) / (2 * e);
+                                body.model().point(b, g.theta(i) - e, g.phi(i))) /
+                               (2 * e);
     const Eigen::Vector3d Sp = (body.model().point(b, g.theta(i), g.phi(i) + e) -
-                                body.model().point(b, g.theta(i), g.phi(i) - e)) / (2 * e);
+                                body.model().point(b, g.theta(i), g.phi(i) - e)) /
+                               (2 * e);
     const double w = St.cross(Sp).norm() * g.weight_theta_phi(i);
     double d = 1e300;
-    for (const auto& x : s) d = std::min(d, (x.c - p).norm() - x.r);
+    for (const auto& x : s)
+      d = std::min(d, (x.c - p).norm() - x.r);
     const double gap = std::max(0.0, d);
     wsum += w;
     gsum += w * gap;
@@ -74,7 +78,8 @@ FillMetrics fill_metrics(const Body& body, const std::vector<Sphere>& s, double 
   m.max_gap = gmax;
   // Contacts: pairs closer than 1% of the mean radius (touching or overlapping).
   double rbar = 0;
-  for (const auto& x : s) rbar += x.r / double(s.size());
+  for (const auto& x : s)
+    rbar += x.r / double(s.size());
   // O(n^2) is fine for the few hundred spheres of a block.
   std::size_t uniq = 0;
   for (std::size_t i = 0; i < s.size(); ++i)

@@ -10,8 +10,10 @@ namespace rl::geom {
 
 class SphereHash {
 public:
-  SphereHash(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell) : lo_(lo), cell_(cell) {
-    for (int a = 0; a < 3; ++a) n_[a] = std::max(1, int(std::ceil((hi[a] - lo[a]) / cell)) + 1);
+  SphereHash(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell)
+      : lo_(lo), cell_(cell) {
+    for (int a = 0; a < 3; ++a)
+      n_[a] = std::max(1, int(std::ceil((hi[a] - lo[a]) / cell)) + 1);
     cells_.resize(std::size_t(n_[0]) * n_[1] * n_[2]);
   }
   // Registers sphere `id` in every cell its bounding box touches.
@@ -20,7 +22,8 @@ public:
     range(s.c, s.r, a, b);
     for (int k = a[2]; k <= b[2]; ++k)
       for (int j = a[1]; j <= b[1]; ++j)
-        for (int i = a[0]; i <= b[0]; ++i) cells_[idx(i, j, k)].push_back(id);
+        for (int i = a[0]; i <= b[0]; ++i)
+          cells_[idx(i, j, k)].push_back(id);
   }
   // Ids registered in cells touched by the ball (p, r); may repeat ids.
   template <class F> void visit(const Eigen::Vector3d& p, double r, F&& f) const {

@@ -19,7 +19,8 @@ namespace rl::geom {
 extern const char* const kShBasisConvention;
 
 nlohmann::json coefficients_json(const ShModel& s);
-void write_coefficients(const ShModel& s, const std::string& path, const nlohmann::json& extra = {});
+void write_coefficients(const ShModel& s, const std::string& path,
+                        const nlohmann::json& extra = {});
 // Throws GeometryError naming the file on a missing file, bad JSON or inconsistent content.
 ShModel read_coefficients(const std::string& path);
 

@@ -14,7 +14,8 @@ TriMesh load_mesh(const std::string& path, double scale) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw GeometryError(path + ": no such file (expected a mesh file)");
-  if (fs::is_directory(path, ec)) throw GeometryError(path + ": is a directory, expected a mesh file");
+  if (fs::is_directory(path, ec))
+    throw GeometryError(path + ": is a directory, expected a mesh file");
   if (fs::file_size(path, ec) == 0)
     throw GeometryError(path + ": empty file (expected a mesh: STL, OBJ, PLY, OFF, glTF)");
   if (!(scale > 0.0)) throw GeometryError(path + ": scale must be positive");
@@ -22,7 +23,8 @@ TriMesh load_mesh(const std::string& path, double scale) {
   Assimp::Importer importer;
   // Triangulate polygons, drop points/lines; JoinIdenticalVertices turns STL's per-face
   // vertices back into a shared-vertex mesh so that topology checks are meaningful.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr)
@@ -82,8 +84,10 @@ void write_obj(const TriMesh& mesh, const std::string& path) {
   if (!os) throw GeometryError(path + ": cannot open for writing");
   os.precision(9);
   os << "# RockLab spherical-harmonics surface, metres\n";
-  for (const auto& v : mesh.vertices) os << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-  for (const auto& f : mesh.faces) os << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+  for (const auto& v : mesh.vertices)
+    os << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+  for (const auto& f : mesh.faces)
+    os << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
   if (!os) throw GeometryError(path + ": write failed");
 }
 } // namespace
@@ -92,7 +96,8 @@ void write_mesh(const TriMesh& mesh, const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".stl" || ext == ".STL") return write_stl(mesh, path);
   if (ext == ".obj" || ext == ".OBJ") return write_obj(mesh, path);
-  throw GeometryError(path + ": unsupported output extension '" + ext + "' (expected .stl or .obj)");
+  throw GeometryError(path + ": unsupported output extension '" + ext +
+                      "' (expected .stl or .obj)");
 }
 
 } // namespace rl::geom

@@ -50,7 +50,8 @@ MassProperties mass_properties(const TriMesh& mesh) {
     area += 0.5 * (a.col(1) - a.col(0)).cross(a.col(2) - a.col(0)).norm();
   }
   // Back to the original frame: ∫x = ∫x' + V o, ∫xx^T = ∫x'x'^T + o∫x'^T + ∫x' o^T + V o o^T.
-  Eigen::Matrix3d second_o = second + o * first.transpose() + first * o.transpose() + vol * o * o.transpose();
+  Eigen::Matrix3d second_o =
+      second + o * first.transpose() + first * o.transpose() + vol * o * o.transpose();
   Eigen::Vector3d first_o = first + vol * o;
   return mass_from_moments(vol, first_o, second_o, area);
 }
@@ -64,7 +65,8 @@ Placement standard_placement(const MassProperties& mp) {
 
 TriMesh transformed(const TriMesh& mesh, const Placement& p) {
   TriMesh out = mesh;
-  for (auto& v : out.vertices) v = p.apply(v);
+  for (auto& v : out.vertices)
+    v = p.apply(v);
   return out;
 }
 

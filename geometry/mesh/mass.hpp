@@ -15,7 +15,7 @@ struct MassProperties {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero(); // m
   // Inertia tensor about the centroid per unit density (m^5): I = ∫ (|x|^2 1 - x x^T) dV.
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero(); // ascending
+  Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();  // ascending
   Eigen::Matrix3d principal_axes = Eigen::Matrix3d::Identity(); // columns, right-handed
 };
 
@@ -31,7 +31,9 @@ MassProperties mass_properties(const TriMesh& mesh);
 struct Placement {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity(); // columns = principal axes
-  Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return rotation.transpose() * (x - centroid); }
+  Eigen::Vector3d apply(const Eigen::Vector3d& x) const {
+    return rotation.transpose() * (x - centroid);
+  }
 };
 Placement standard_placement(const MassProperties& mp);
 TriMesh transformed(const TriMesh& mesh, const Placement& p);

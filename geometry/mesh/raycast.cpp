@@ -61,9 +61,12 @@ std::vector<double> RayCaster::hits(const Eigen::Vector3d& o, const Eigen::Vecto
   t.reserve(found.size());
   for (const auto& hit : found) {
     K::Point_3 p;
-    if (const K::Point_3* pp = boost::get<K::Point_3>(&hit.first)) p = *pp;
-    else if (const K::Segment_3* s = boost::get<K::Segment_3>(&hit.first)) p = s->source();
-    else continue;
+    if (const K::Point_3* pp = boost::get<K::Point_3>(&hit.first))
+      p = *pp;
+    else if (const K::Segment_3* s = boost::get<K::Segment_3>(&hit.first))
+      p = s->source();
+    else
+      continue;
     t.push_back(((p.x() - o.x()) * d.x() + (p.y() - o.y()) * d.y() + (p.z() - o.z()) * d.z()) / dd);
   }
   std::sort(t.begin(), t.end());
@@ -83,15 +86,22 @@ StarShapeReport star_shape_test(const RayCaster& rc, const Eigen::Vector3d& cent
   StarShapeReport r;
   r.rays = g.size();
   std::size_t multi = 0, missed = 0;
-#pragma omp parallel for reduction(+ : multi, missed) schedule(dynamic, 64)
+  double share = 0, fold = 0;
+#pragma omp parallel for reduction(+ : multi, missed, share) reduction(max : fold) schedule(dynamic, 64)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(g.size()); ++i) {
     const auto h = rc.hits(centre, g.direction(i));
-    if (h.empty()) ++missed;
-    else if (h.size() > 1) ++multi;
+    if (h.empty())
+      ++missed;
+    else if (h.size() > 1) {
+      ++multi;
+      share += g.weight(i) / (4 * 3.14159265358979323846);
+      fold = std::max(fold, h.back() - h.front());
+    }
   }
   r.multi_hit_rays = multi;
   r.missed_rays = missed;
-  r.multi_hit_share = double(multi) / double(r.rays);
+  r.multi_hit_share = share;
+  r.max_fold_depth = fold;
   r.star_shaped = multi == 0 && missed == 0;
   return r;
 }

@@ -34,13 +34,15 @@ private:
 
 struct StarShapeReport {
   std::size_t rays = 0;
-  std::size_t multi_hit_rays = 0;  // rays crossing the surface more than once
-  std::size_t missed_rays = 0;     // rays with no crossing (centre outside or mesh open)
-  double multi_hit_share = 0;
-  bool star_shaped = false;        // every ray crosses exactly once
+  std::size_t multi_hit_rays = 0; // rays crossing the surface more than once
+  std::size_t missed_rays = 0;    // rays with no crossing (centre outside or mesh open)
+  double multi_hit_share = 0;     // share of the solid angle (rays weighted by quadrature weight)
+  double max_fold_depth = 0;      // largest (last - first crossing) along a multi-hit ray, m
+  bool star_shaped = false;       // every ray crosses exactly once
 };
 
 // Casts rays from `centre` on a Gauss-Legendre x uniform-phi grid of n_theta x 2 n_theta.
-StarShapeReport star_shape_test(const RayCaster& rc, const Eigen::Vector3d& centre, int n_theta = 64);
+StarShapeReport star_shape_test(const RayCaster& rc, const Eigen::Vector3d& centre,
+                                int n_theta = 64);
 
 } // namespace rl::geom

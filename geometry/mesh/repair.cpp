@@ -59,7 +59,8 @@ std::size_t merge_vertices(TriMesh& m, double tol) {
   std::size_t merged = 0;
   for (std::size_t v = 0; v < m.vertices.size(); ++v) {
     const Eigen::Vector3d& p = m.vertices[v];
-    const long long i = std::llround(std::floor(p.x() / tol)), j = std::llround(std::floor(p.y() / tol)),
+    const long long i = std::llround(std::floor(p.x() / tol)),
+                    j = std::llround(std::floor(p.y() / tol)),
                     k = std::llround(std::floor(p.z() / tol));
     int found = -1;
     for (long long di = -1; di <= 1 && found < 0; ++di)
@@ -83,7 +84,8 @@ std::size_t merge_vertices(TriMesh& m, double tol) {
     }
   }
   for (auto& f : m.faces)
-    for (int& i : f) i = remap[i];
+    for (int& i : f)
+      i = remap[i];
   m.vertices = std::move(kept);
   return merged;
 }
@@ -97,7 +99,8 @@ std::size_t remove_degenerate(TriMesh& m, double area_tol) {
       ++removed;
       continue;
     }
-    const double a = (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).norm();
+    const double a =
+        (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).norm();
     std::array<int, 3> s = f;
     std::sort(s.begin(), s.end());
     if (a <= area_tol || !seen.emplace(s, 1).second) {
@@ -130,7 +133,8 @@ std::vector<int> face_components(const TriMesh& m, std::size_t& count) {
   std::vector<int> parent(m.faces.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    while (parent[x] != x)
+      x = parent[x] = parent[parent[x]];
     return x;
   };
   std::unordered_map<Edge, int, EdgeHash> first;
@@ -184,8 +188,10 @@ MeshReport clean_mesh(TriMesh& mesh, const std::string& file, const RepairOption
   r.merged_vertices = merge_vertices(m, opt.merge_tolerance * diag);
   r.degenerate_faces = remove_degenerate(m, 1e-14 * diag * diag);
   compact(m);
-  if (r.merged_vertices) r.notes.push_back(std::to_string(r.merged_vertices) + " duplicate vertices merged");
-  if (r.degenerate_faces) r.notes.push_back(std::to_string(r.degenerate_faces) + " degenerate faces removed");
+  if (r.merged_vertices)
+    r.notes.push_back(std::to_string(r.merged_vertices) + " duplicate vertices merged");
+  if (r.degenerate_faces)
+    r.notes.push_back(std::to_string(r.degenerate_faces) + " degenerate faces removed");
 
   // Loose pieces (scan debris): keep the largest component by face count.
   std::size_t ncomp = 0;
@@ -195,7 +201,8 @@ MeshReport clean_mesh(TriMesh& mesh, const std::string& file, const RepairOption
     if (!opt.repair || !opt.keep_largest_component)
       refuse(r, std::to_string(ncomp) + " disconnected components (expected one closed surface)");
     std::vector<std::size_t> size(ncomp, 0);
-    for (int c : comp) ++size[c];
+    for (int c : comp)
+      ++size[c];
     const int big = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
     std::vector<std::array<int, 3>> keep;
     for (std::size_t f = 0; f < m.faces.size(); ++f)
@@ -214,8 +221,10 @@ MeshReport clean_mesh(TriMesh& mesh, const std::string& file, const RepairOption
       directed[{std::min(a, b), std::max(a, b)}].push_back(a < b ? 1 : -1);
     }
   for (const auto& [e, uses] : directed) {
-    if (uses.size() > 2) ++r.non_manifold_edges;
-    else if (uses.size() == 2 && uses[0] == uses[1]) ++r.inconsistent_edges;
+    if (uses.size() > 2)
+      ++r.non_manifold_edges;
+    else if (uses.size() == 2 && uses[0] == uses[1])
+      ++r.inconsistent_edges;
   }
   if (r.non_manifold_edges)
     refuse(r, std::to_string(r.non_manifold_edges) +
@@ -226,10 +235,12 @@ MeshReport clean_mesh(TriMesh& mesh, const std::string& file, const RepairOption
 
   std::vector<Point> pts;
   pts.reserve(m.vertices.size());
-  for (const auto& v : m.vertices) pts.emplace_back(v.x(), v.y(), v.z());
+  for (const auto& v : m.vertices)
+    pts.emplace_back(v.x(), v.y(), v.z());
   std::vector<std::vector<std::size_t>> polys;
   polys.reserve(m.faces.size());
-  for (const auto& f : m.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+  for (const auto& f : m.faces)
+    polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
   if (r.inconsistent_edges) {
     const auto before = polys;
     if (!PMP::orient_polygon_soup(pts, polys))
@@ -256,7 +267,8 @@ MeshReport clean_mesh(TriMesh& mesh, const std::string& file, const RepairOption
     r.largest_hole_edges = std::max(r.largest_hole_edges, n);
   }
   if (r.holes) {
-    if (!opt.repair) refuse(r, std::to_string(r.holes) + " holes in the surface (it is not closed)");
+    if (!opt.repair)
+      refuse(r, std::to_string(r.holes) + " holes in the surface (it is not closed)");
     if (r.largest_hole_edges > opt.max_hole_edges)
       refuse(r, "a hole with " + std::to_string(r.largest_hole_edges) +
                     " boundary edges is larger than the repairable limit (" +
@@ -278,7 +290,8 @@ MeshReport clean_mesh(TriMesh& mesh, const std::string& file, const RepairOption
     PMP::self_intersections(sm, std::back_inserter(pairs));
     r.self_intersections = pairs.size();
     if (!pairs.empty())
-      refuse(r, std::to_string(pairs.size()) + " pairs of self-intersecting faces (the surface crosses itself)");
+      refuse(r, std::to_string(pairs.size()) +
+                    " pairs of self-intersecting faces (the surface crosses itself)");
   }
 
   // Back to the plain mesh; make it outward oriented (positive signed volume).
@@ -297,12 +310,14 @@ MeshReport clean_mesh(TriMesh& mesh, const std::string& file, const RepairOption
     out.faces.push_back(tri);
   }
   if (signed_volume(out) < 0) {
-    for (auto& f : out.faces) std::swap(f[1], f[2]);
+    for (auto& f : out.faces)
+      std::swap(f[1], f[2]);
     r.inverted = true;
     if (!opt.repair) refuse(r, "surface is inside-out (faces point inwards)");
     r.notes.push_back("surface was inside-out; all faces reversed");
   }
-  const long long V = static_cast<long long>(out.vertices.size()), F = static_cast<long long>(out.faces.size());
+  const long long V = static_cast<long long>(out.vertices.size()),
+                  F = static_cast<long long>(out.faces.size());
   const long long E = 3 * F / 2;
   r.genus = static_cast<int>((2 - (V - E + F)) / 2);
   r.output_vertices = out.vertices.size();

@@ -13,8 +13,8 @@
 namespace rl::geom {
 
 struct TriMesh {
-  std::vector<Eigen::Vector3d> vertices;  // metres
-  std::vector<std::array<int, 3>> faces;  // counter-clockwise seen from outside once cleaned
+  std::vector<Eigen::Vector3d> vertices; // metres
+  std::vector<std::array<int, 3>> faces; // counter-clockwise seen from outside once cleaned
 };
 
 // Every failure of the geometry layer: the message names the file (when there is one) and

@@ -7,12 +7,15 @@
 namespace rl::geom {
 
 ShBasis::ShBasis(int degree) : L_(degree) {
-  if (degree < 0 || degree > 200) throw std::invalid_argument("ShBasis: degree must be in [0, 200]");
+  if (degree < 0 || degree > 200)
+    throw std::invalid_argument("ShBasis: degree must be in [0, 200]");
   amm_.assign(L_ + 1, 0.0);
   amm_[0] = 1.0 / std::sqrt(4 * std::numbers::pi);
-  for (int m = 1; m <= L_; ++m) amm_[m] = std::sqrt((2.0 * m + 1) / (2.0 * m));
+  for (int m = 1; m <= L_; ++m)
+    amm_[m] = std::sqrt((2.0 * m + 1) / (2.0 * m));
   off_.assign(L_ + 2, 0);
-  for (int m = 0; m <= L_; ++m) off_[m + 1] = off_[m] + (L_ - m + 1);
+  for (int m = 0; m <= L_; ++m)
+    off_[m + 1] = off_[m] + (L_ - m + 1);
   a_.assign(off_[L_ + 1], 0.0);
   b_.assign(off_[L_ + 1], 0.0);
   // Pbar_n^m = a (x Pbar_{n-1}^m - b Pbar_{n-2}^m),
@@ -21,7 +24,8 @@ ShBasis::ShBasis(int degree) : L_(degree) {
     for (int n = m + 1; n <= L_; ++n) {
       const double nn = n, mm = m;
       a_[off_[m] + n - m] = std::sqrt((4 * nn * nn - 1) / (nn * nn - mm * mm));
-      b_[off_[m] + n - m] = std::sqrt(((nn - 1) * (nn - 1) - mm * mm) / (4 * (nn - 1) * (nn - 1) - 1));
+      b_[off_[m] + n - m] =
+          std::sqrt(((nn - 1) * (nn - 1) - mm * mm) / (4 * (nn - 1) * (nn - 1) - 1));
     }
 }
 
@@ -41,7 +45,8 @@ void ShBasis::eval(double ct, double st, double phi, double* y) const {
     double p2 = 0, p1 = pmm;
     for (int n = m; n <= L_; ++n) {
       double p;
-      if (n == m) p = pmm;
+      if (n == m)
+        p = pmm;
       else {
         p = a_[off_[m] + n - m] * (ct * p1 - b_[off_[m] + n - m] * p2);
         p2 = p1;
@@ -53,7 +58,8 @@ void ShBasis::eval(double ct, double st, double phi, double* y) const {
   }
 }
 
-void ShBasis::eval_derivs(double ct, double st, double phi, double* y, double* yt, double* yp) const {
+void ShBasis::eval_derivs(double ct, double st, double phi, double* y, double* yt,
+                          double* yp) const {
   const double s2 = std::numbers::sqrt2;
   double pmm = amm_[0];
   const double c1 = std::cos(phi), s1 = std::sin(phi);
@@ -81,7 +87,10 @@ void ShBasis::eval_derivs(double ct, double st, double phi, double* y, double* y
       }
       // sin t dPbar_n^m/dt = n cos t Pbar_n^m - sqrt((2n+1)/(2n-1) (n^2-m^2)) Pbar_{n-1}^m
       const double dp =
-          (n * ct * p - (n > m ? std::sqrt((2.0 * n + 1) / (2.0 * n - 1) * (double(n) * n - double(m) * m)) * prev : 0.0)) *
+          (n * ct * p -
+           (n > m
+                ? std::sqrt((2.0 * n + 1) / (2.0 * n - 1) * (double(n) * n - double(m) * m)) * prev
+                : 0.0)) *
           inv_st;
       const int kc = sh_index(n, m);
       y[kc] = fc * p;

@@ -13,8 +13,12 @@
 
 namespace rl::geom {
 
-constexpr int sh_index(int n, int m) { return n * n + n + m; }
-constexpr int sh_count(int degree) { return (degree + 1) * (degree + 1); }
+constexpr int sh_index(int n, int m) {
+  return n * n + n + m;
+}
+constexpr int sh_count(int degree) {
+  return (degree + 1) * (degree + 1);
+}
 
 class ShBasis {
 public:
@@ -31,7 +35,7 @@ public:
 
 private:
   int L_;
-  std::vector<double> amm_;  // Pbar_m^m = amm_[m] sin t Pbar_{m-1}^{m-1}
+  std::vector<double> amm_;   // Pbar_m^m = amm_[m] sin t Pbar_{m-1}^{m-1}
   std::vector<double> a_, b_; // per (n,m) recurrence coefficients, packed by m then n
   std::vector<int> off_;      // packed offset of order m
 };

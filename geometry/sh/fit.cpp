@@ -18,8 +18,9 @@ Eigen::MatrixXd solve_lsq(const std::vector<Eigen::Vector3d>& dirs, const Eigen:
   const int K = b.count();
   const std::size_t N = dirs.size();
   if (N < std::size_t(K))
-    throw GeometryError("least-squares SH fit of degree " + std::to_string(degree) + " needs at least " +
-                        std::to_string(K) + " points, got " + std::to_string(N));
+    throw GeometryError("least-squares SH fit of degree " + std::to_string(degree) +
+                        " needs at least " + std::to_string(K) + " points, got " +
+                        std::to_string(N));
   Eigen::MatrixXd Y(N, K);
   std::vector<double> row(K);
   for (std::size_t i = 0; i < N; ++i) {
@@ -28,11 +29,13 @@ Eigen::MatrixXd solve_lsq(const std::vector<Eigen::Vector3d>& dirs, const Eigen:
     const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
     b.eval(ct, st, std::atan2(u.y(), u.x()), row.data());
     const double w = weights ? std::sqrt((*weights)[i]) : 1.0;
-    for (int k = 0; k < K; ++k) Y(i, k) = w * row[k];
+    for (int k = 0; k < K; ++k)
+      Y(i, k) = w * row[k];
   }
   Eigen::MatrixXd R = rhs;
   if (weights)
-    for (std::size_t i = 0; i < N; ++i) R.row(i) *= std::sqrt((*weights)[i]);
+    for (std::size_t i = 0; i < N; ++i)
+      R.row(i) *= std::sqrt((*weights)[i]);
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K, K);
   A.selfadjointView<Eigen::Lower>().rankUpdate(Y.transpose());
   const Eigen::MatrixXd Yr = Y.transpose() * R;
@@ -40,13 +43,15 @@ Eigen::MatrixXd solve_lsq(const std::vector<Eigen::Vector3d>& dirs, const Eigen:
   const Eigen::VectorXd d = ldlt.vectorD();
   const double dmax = d.cwiseAbs().maxCoeff(), dmin = d.minCoeff();
   if (ldlt.info() != Eigen::Success || !(dmin > 1e-12 * dmax))
-    throw GeometryError("least-squares SH fit of degree " + std::to_string(degree) +
-                        " is singular: the points do not cover the sphere of directions densely enough");
+    throw GeometryError(
+        "least-squares SH fit of degree " + std::to_string(degree) +
+        " is singular: the points do not cover the sphere of directions densely enough");
   return ldlt.solve(Yr);
 }
 } // namespace
 
-ShModel fit_radial_lsq(const std::vector<Eigen::Vector3d>& points, int degree, const std::vector<double>* weights) {
+ShModel fit_radial_lsq(const std::vector<Eigen::Vector3d>& points, int degree,
+                       const std::vector<double>* weights) {
   std::vector<Eigen::Vector3d> dirs(points.size());
   Eigen::MatrixXd r(points.size(), 1);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -65,7 +70,8 @@ ShModel fit_cartesian_lsq(const std::vector<Eigen::Vector3d>& sphere_params,
                           const std::vector<Eigen::Vector3d>& points, int degree) {
   if (sphere_params.size() != points.size()) throw GeometryError("Cartesian SH fit: size mismatch");
   Eigen::MatrixXd X(points.size(), 3);
-  for (std::size_t i = 0; i < points.size(); ++i) X.row(i) = points[i].transpose();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    X.row(i) = points[i].transpose();
   ShModel m;
   m.degree = degree;
   m.kind = ShKind::Cartesian;
@@ -73,7 +79,8 @@ ShModel fit_cartesian_lsq(const std::vector<Eigen::Vector3d>& sphere_params,
   return m;
 }
 
-std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centre, const SphereGrid& g) {
+std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centre,
+                               const SphereGrid& g) {
   std::vector<double> r(g.size());
   bool missed = false;
 #pragma omp parallel for schedule(dynamic, 64)
@@ -83,9 +90,12 @@ std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centr
 #pragma omp atomic write
       missed = true;
       r[i] = 0;
-    } else r[i] = h.back();
+    } else
+      r[i] = h.back();
   }
-  if (missed) throw GeometryError("ray casting: a ray from the centre misses the surface (centre outside or surface open)");
+  if (missed)
+    throw GeometryError(
+        "ray casting: a ray from the centre misses the surface (centre outside or surface open)");
   return r;
 }
 
@@ -118,7 +128,8 @@ std::vector<double> vertex_solid_angles(const TriMesh& mesh) {
     const double num = a.dot(b.cross(c));
     const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
     const double omega = std::abs(2 * std::atan2(num, den));
-    for (int k = 0; k < 3; ++k) w[f[k]] += omega / 3;
+    for (int k = 0; k < 3; ++k)
+      w[f[k]] += omega / 3;
   }
   return w;
 }

@@ -28,7 +28,8 @@ ShModel fit_cartesian_lsq(const std::vector<Eigen::Vector3d>& sphere_params,
 
 // Outermost surface crossing from `centre` along every grid direction (star-shaped: the only
 // one). Throws if a ray misses the surface.
-std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centre, const SphereGrid& g);
+std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centre,
+                               const SphereGrid& g);
 
 // Projection by quadrature of grid samples r_i (grid.n_theta() > degree, n_phi > 2 degree).
 ShModel fit_radial_quadrature(const SphereGrid& g, const std::vector<double>& r, int degree);

@@ -14,8 +14,9 @@ namespace rl::geom {
 // averaging on the sphere (with re-centring, Gotsman et al. 2003) until no triangle is
 // flipped. Throws GeometryError with the reason when the mesh is not genus 0 or no
 // fold-free map was reached.
-std::vector<Eigen::Vector3d> spherical_parameterization(const TriMesh& mesh, const Eigen::Vector3d& centre,
-                                                        int max_iterations = 3000);
+std::vector<Eigen::Vector3d> spherical_parameterization(const TriMesh& mesh,
+                                                        const Eigen::Vector3d& centre,
+                                                        int max_iterations = 20000);
 
 // Genus of a closed, manifold, connected triangle mesh from its Euler characteristic.
 int mesh_genus(const TriMesh& mesh);

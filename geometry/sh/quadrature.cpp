@@ -57,7 +57,8 @@ SphereGrid::SphereGrid(int n_theta, int n_phi) : n_theta_(n_theta), n_phi_(n_phi
   }
   dphi_ = 2 * std::numbers::pi / n_phi;
   p_.resize(n_phi);
-  for (int j = 0; j < n_phi; ++j) p_[j] = (j + 0.5) * dphi_;
+  for (int j = 0; j < n_phi; ++j)
+    p_[j] = (j + 0.5) * dphi_;
 }
 
 Eigen::Vector3d SphereGrid::direction(std::size_t i) const {

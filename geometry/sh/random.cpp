@@ -28,13 +28,16 @@ ShModel random_block(const ShModel& ref, std::uint64_t seed, const RandomBlockOp
     ShModel s = ref;
     for (int n = opt.keep_up_to_degree + 1; n <= ref.degree; ++n) {
       Eigen::VectorXd v(2 * n + 1);
-      for (int k = 0; k < 2 * n + 1; ++k) v[k] = normal(rng);
+      for (int k = 0; k < 2 * n + 1; ++k)
+        v[k] = normal(rng);
       v *= L[n] / v.norm();
-      for (int m = -n; m <= n; ++m) s.a(sh_index(n, m), 0) = v[m + n];
+      for (int m = -n; m <= n; ++m)
+        s.a(sh_index(n, m), 0) = v[m + n];
     }
     if (min_radius(s) > opt.min_radius_fraction * rbar) return s;
   }
-  throw GeometryError("random blocks: no valid star-shaped surface in " + std::to_string(opt.max_tries) +
+  throw GeometryError("random blocks: no valid star-shaped surface in " +
+                      std::to_string(opt.max_tries) +
                       " draws (descriptors too rough for a radial surface)");
 }
 

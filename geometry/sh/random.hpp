@@ -10,13 +10,14 @@
 namespace rl::geom {
 
 struct RandomBlockOptions {
-  int keep_up_to_degree = 0; // degrees <= this are copied (0: keep the size a_00)
-  int max_tries = 100;       // redraws when a draw is not a valid star-shaped surface
+  int keep_up_to_degree = 0;         // degrees <= this are copied (0: keep the size a_00)
+  int max_tries = 100;               // redraws when a draw is not a valid star-shaped surface
   double min_radius_fraction = 0.05; // r > this x mean radius everywhere
 };
 
 // Deterministic for a given (reference, seed). Radial models only.
-ShModel random_block(const ShModel& reference, std::uint64_t seed, const RandomBlockOptions& opt = {});
+ShModel random_block(const ShModel& reference, std::uint64_t seed,
+                     const RandomBlockOptions& opt = {});
 
 // Smallest r on a fine grid (validity check for radial models).
 double min_radius(const ShModel& s, int n_theta = 0);

@@ -45,8 +45,8 @@ MassProperties sh_mass_properties(const ShModel& s, int n_theta) {
         const Eigen::Vector3d et(ct * std::cos(ph), ct * std::sin(ph), -st);
         const Eigen::Vector3d ep(-std::sin(ph), std::cos(ph), 0);
         S = r * u;
-        St = rt * u + r * et;       // dr/dtheta (Eq. 18 with S_0 = 0)
-        Sp = rp * u + r * st * ep;  // dr/dphi
+        St = rt * u + r * et;      // dr/dtheta (Eq. 18 with S_0 = 0)
+        Sp = rp * u + r * st * ep; // dr/dphi
       } else {
         for (int c = 0; c < 3; ++c) {
           const Eigen::Map<const Eigen::VectorXd> av(s.a.col(c).data(), K);
@@ -59,9 +59,9 @@ MassProperties sh_mass_properties(const ShModel& s, int n_theta) {
       const Eigen::Vector3d nda = St.cross(Sp) * w; // n dA
       la += nda.norm();                             // Eq. 19
       const double xn = S.dot(nda);
-      lv += xn / 3.0;                               // Eq. 20
-      lf += S * (xn / 4.0);                         // div(x_i x) = 4 x_i
-      ls += S * S.transpose() * (xn / 5.0);         // div(x_i x_j x) = 5 x_i x_j
+      lv += xn / 3.0;                       // Eq. 20
+      lf += S * (xn / 4.0);                 // div(x_i x) = 4 x_i
+      ls += S * S.transpose() * (xn / 5.0); // div(x_i x_j x) = 5 x_i x_j
     }
 #pragma omp critical
     {
@@ -78,7 +78,8 @@ std::vector<double> sh_descriptors(const ShModel& s) {
   std::vector<double> d(s.degree + 1, 0.0);
   for (int n = 0; n <= s.degree; ++n) {
     double sum = 0;
-    for (int m = -n; m <= n; ++m) sum += s.a.row(sh_index(n, m)).squaredNorm();
+    for (int m = -n; m <= n; ++m)
+      sum += s.a.row(sh_index(n, m)).squaredNorm();
     d[n] = std::sqrt(sum);
   }
   return d;
@@ -87,9 +88,11 @@ std::vector<double> sh_descriptors(const ShModel& s) {
 TriMesh sh_mesh(const ShModel& s, int level) {
   // Icosahedron, then midpoint subdivision projected to the unit sphere.
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p.normalize();
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : v)
+    p.normalize();
   std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -106,7 +109,8 @@ TriMesh sh_mesh(const ShModel& s, int level) {
     std::vector<std::array<int, 3>> nf;
     nf.reserve(4 * f.size());
     for (const auto& tri : f) {
-      const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
+      const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]),
+                ca = midpoint(tri[2], tri[0]);
       nf.push_back({tri[0], ab, ca});
       nf.push_back({tri[1], bc, ab});
       nf.push_back({tri[2], ca, bc});

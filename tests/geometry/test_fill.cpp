@@ -11,7 +11,8 @@ namespace {
 ShModel ellipsoid_model(double a, double b, double c, int L) {
   const SphereGrid g(64, 128);
   std::vector<double> r(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) r[i] = ellipsoid_radius(a, b, c, g.direction(i));
+  for (std::size_t i = 0; i < g.size(); ++i)
+    r[i] = ellipsoid_radius(a, b, c, g.direction(i));
   return fit_radial_quadrature(g, r, L);
 }
 } // namespace
@@ -26,7 +27,8 @@ TEST(PackedFill, SpheresInsideDisjointInRangeAndInContact) {
     EXPECT_LE(2 * s[i].r, opt.d_max + 1e-12);
     EXPECT_TRUE(body.inside(s[i].c));
     EXPECT_LE(s[i].r, body.distance(s[i].c) + 1e-9);
-    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((s[i].c - s[j].c).norm(), s[i].r + s[j].r - 1e-9);
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GE((s[i].c - s[j].c).norm(), s[i].r + s[j].r - 1e-9);
   }
   const FillMetrics m = fill_metrics(body, s);
   EXPECT_EQ(m.outside_fraction, 0.0);

@@ -22,7 +22,8 @@ template <class F> void expect_error(F&& f, std::initializer_list<std::string> f
     FAIL() << "no error thrown";
   } catch (const GeometryError& e) {
     const std::string msg = e.what();
-    for (const auto& s : fragments) EXPECT_NE(msg.find(s), std::string::npos) << "'" << s << "' not in: " << msg;
+    for (const auto& s : fragments)
+      EXPECT_NE(msg.find(s), std::string::npos) << "'" << s << "' not in: " << msg;
   }
 }
 } // namespace
@@ -30,7 +31,8 @@ template <class F> void expect_error(F&& f, std::initializer_list<std::string> f
 TEST(MassProperties, BoxIsAnalytic) {
   const double a = 0.3, b = 0.2, c = 0.1;
   TriMesh m = box_mesh(a, b, c);
-  for (auto& v : m.vertices) v += Eigen::Vector3d(1, -2, 0.5);
+  for (auto& v : m.vertices)
+    v += Eigen::Vector3d(1, -2, 0.5);
   const MassProperties mp = mass_properties(m);
   EXPECT_NEAR(mp.volume, a * b * c, 1e-15);
   EXPECT_NEAR(mp.area, 2 * (a * b + b * c + a * c), 1e-14);
@@ -46,14 +48,17 @@ TEST(MassProperties, BoxIsAnalytic) {
 
 TEST(MassProperties, StandardPlacementOfARotatedEllipsoid) {
   TriMesh m = ellipsoid_mesh(0.06, 0.04, 0.03, 4);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  for (auto& v : m.vertices) v = R * v + Eigen::Vector3d(0.5, 0.1, -0.2);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  for (auto& v : m.vertices)
+    v = R * v + Eigen::Vector3d(0.5, 0.1, -0.2);
   const MassProperties mp = mass_properties(m);
   const TriMesh placed = transformed(m, standard_placement(mp));
   const MassProperties q = mass_properties(placed);
   EXPECT_NEAR(q.centroid.norm(), 0, 1e-12);
   EXPECT_NEAR(q.volume, mp.volume, 1e-15);
-  const double off = std::abs(q.inertia(0, 1)) + std::abs(q.inertia(0, 2)) + std::abs(q.inertia(1, 2));
+  const double off =
+      std::abs(q.inertia(0, 1)) + std::abs(q.inertia(0, 2)) + std::abs(q.inertia(1, 2));
   EXPECT_LT(off, 1e-10 * q.inertia.trace());
   EXPECT_LT(q.inertia(0, 0), q.inertia(1, 1));
   EXPECT_LT(q.inertia(1, 1), q.inertia(2, 2));
@@ -93,7 +98,8 @@ TEST(Repair, SmallHoleIsFilledLargeHoleRefused) {
   one.faces.erase(one.faces.begin() + 10); // a 3-edge hole
   {
     TriMesh s = one;
-    expect_error([&] { clean_mesh(s, "holey.obj", RepairOptions{.repair = false}); }, {"holey.obj", "1 holes"});
+    expect_error([&] { clean_mesh(s, "holey.obj", RepairOptions{.repair = false}); },
+                 {"holey.obj", "1 holes"});
   }
   const MeshReport r = clean_mesh(one, "holey.obj");
   EXPECT_EQ(r.holes, 1u);
@@ -104,7 +110,9 @@ TEST(Repair, SmallHoleIsFilledLargeHoleRefused) {
   TriMesh big = m;
   std::vector<std::array<int, 3>> keep;
   for (const auto& f : big.faces)
-    if (big.vertices[f[0]].z() < 0.02 || big.vertices[f[1]].z() < 0.02 || big.vertices[f[2]].z() < 0.02) keep.push_back(f);
+    if (big.vertices[f[0]].z() < 0.02 || big.vertices[f[1]].z() < 0.02 ||
+        big.vertices[f[2]].z() < 0.02)
+      keep.push_back(f);
   big.faces = keep;
   expect_error([&] { clean_mesh(big, "capless.stl"); }, {"capless.stl", "hole", "boundary edges"});
 }
@@ -112,7 +120,8 @@ TEST(Repair, SmallHoleIsFilledLargeHoleRefused) {
 TEST(Repair, FlippedFacesReorientedOrRefused) {
   TriMesh m = ellipsoid_mesh(0.05, 0.04, 0.03, 3);
   const double v_ref = mass_properties(m).volume;
-  for (std::size_t f = 0; f < m.faces.size(); f += 7) std::swap(m.faces[f][1], m.faces[f][2]);
+  for (std::size_t f = 0; f < m.faces.size(); f += 7)
+    std::swap(m.faces[f][1], m.faces[f][2]);
   {
     TriMesh s = m;
     expect_error([&] { clean_mesh(s, "flipped.obj", RepairOptions{.repair = false}); },
@@ -127,7 +136,8 @@ TEST(Repair, FlippedFacesReorientedOrRefused) {
 TEST(Repair, InsideOutSurfaceIsReversed) {
   TriMesh m = ellipsoid_mesh(0.05, 0.04, 0.03, 3);
   const double v_ref = mass_properties(m).volume;
-  for (auto& f : m.faces) std::swap(f[1], f[2]);
+  for (auto& f : m.faces)
+    std::swap(f[1], f[2]);
   const MeshReport r = clean_mesh(m, "inverted.obj");
   EXPECT_TRUE(r.inverted);
   EXPECT_NEAR(mass_properties(m).volume, v_ref, 1e-12 * v_ref);
@@ -139,7 +149,8 @@ TEST(Repair, DuplicateVerticesMergedAndNonManifoldRefused) {
   TriMesh soup;
   for (const auto& f : m.faces) {
     const int b = int(soup.vertices.size());
-    for (int k = 0; k < 3; ++k) soup.vertices.push_back(m.vertices[f[k]]);
+    for (int k = 0; k < 3; ++k)
+      soup.vertices.push_back(m.vertices[f[k]]);
     soup.faces.push_back({b, b + 1, b + 2});
   }
   const MeshReport r = clean_mesh(soup, "soup.stl");
@@ -161,11 +172,14 @@ TEST(Repair, SelfIntersectionsAndLooseComponentsRefused) {
   // Two separate cubes, with the debris filter off: refused as two components.
   TriMesh two = box_mesh(1, 1, 1);
   const TriMesh b = box_mesh(1, 1, 1);
-  for (auto v : b.vertices) two.vertices.push_back(v + Eigen::Vector3d(3, 0, 0));
-  for (auto f : b.faces) two.faces.push_back({f[0] + 8, f[1] + 8, f[2] + 8});
+  for (auto v : b.vertices)
+    two.vertices.push_back(v + Eigen::Vector3d(3, 0, 0));
+  for (auto f : b.faces)
+    two.faces.push_back({f[0] + 8, f[1] + 8, f[2] + 8});
   TriMesh keep = two;
-  expect_error([&] { clean_mesh(two, "two_cubes.obj", RepairOptions{.keep_largest_component = false}); },
-               {"two_cubes.obj", "disconnected components"});
+  expect_error(
+      [&] { clean_mesh(two, "two_cubes.obj", RepairOptions{.keep_largest_component = false}); },
+      {"two_cubes.obj", "disconnected components"});
   const MeshReport r = clean_mesh(keep, "two_cubes.obj");
   EXPECT_EQ(r.dropped_components, 1u);
   EXPECT_EQ(keep.faces.size(), 12u);
@@ -179,10 +193,13 @@ TEST(StarShape, EllipsoidYesTorusNo) {
   EXPECT_EQ(s.multi_hit_rays, 0u);
   const TriMesh t = torus_mesh(0.05, 0.02);
   const RayCaster rt(t);
-  // From the torus centre most rays miss (the hole) and the others cross twice.
-  const StarShapeReport st = star_shape_test(rt, Eigen::Vector3d::Zero(), 32);
+  // From the torus centre, rays within asin(r/R) of the equator cross the tube twice, the
+  // others miss: the multi-hit share of the solid angle is sin(asin(r/R)) = r/R = 0.4 (the
+  // polygonal tube blurs it a little; 256 nodes put the band edges within ~0.006).
+  const StarShapeReport st = star_shape_test(rt, Eigen::Vector3d::Zero(), 256);
   EXPECT_FALSE(st.star_shaped);
-  EXPECT_GT(st.multi_hit_share, 0.3);
+  EXPECT_NEAR(st.multi_hit_share, 0.4, 0.02);
+  EXPECT_GT(st.missed_rays, 0u);
 }
 
 TEST(Reconstruct, TorusIsReportedNotStarShapedAndRefused) {

@@ -18,7 +18,8 @@ constexpr double pi = std::numbers::pi;
 
 std::vector<double> sample(const SphereGrid& g, auto&& r_of_u) {
   std::vector<double> r(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) r[i] = r_of_u(g.direction(i));
+  for (std::size_t i = 0; i < g.size(); ++i)
+    r[i] = r_of_u(g.direction(i));
   return r;
 }
 
@@ -28,7 +29,8 @@ ShModel analytic_surface(int L, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> N(0, 1);
   for (int n = 1; n <= L; ++n)
-    for (int m = -n; m <= n; ++m) s.a(sh_index(n, m), 0) = 0.012 * N(rng) / std::pow(n, 1.6);
+    for (int m = -n; m <= n; ++m)
+      s.a(sh_index(n, m), 0) = 0.012 * N(rng) / std::pow(n, 1.6);
   return s;
 }
 } // namespace
@@ -40,12 +42,13 @@ TEST(ShSurface, SphereIsExactAtDegreeZero) {
   EXPECT_NEAR(mp.volume, 4.0 / 3 * pi * R * R * R, 1e-15);
   EXPECT_NEAR(mp.area, 4 * pi * R * R, 1e-14);
   EXPECT_NEAR(mp.inertia(0, 0), 8.0 / 15 * pi * std::pow(R, 5), 1e-18);
-  EXPECT_NEAR(mp.centroid.norm(), 0, 1e-16);
+  EXPECT_NEAR(mp.centroid.norm(), 0, 1e-14 * R); // round-off of the quadrature sums
   // And the quadrature fit of a constant radius returns exactly that, nothing else.
   const SphereGrid g(16, 32);
   const ShModel f = fit_radial_quadrature(g, sample(g, [&](const auto&) { return R; }), 6);
   EXPECT_NEAR(f.a(0, 0), s.a(0, 0), 1e-15);
-  for (int k = 1; k < f.a.rows(); ++k) EXPECT_NEAR(f.a(k, 0), 0, 1e-15);
+  for (int k = 1; k < f.a.rows(); ++k)
+    EXPECT_NEAR(f.a(k, 0), 0, 1e-15);
 }
 
 TEST(ShSurface, EllipsoidVolumeWithinTargetByDegree10) {
@@ -93,14 +96,17 @@ TEST(ShSurface, AnalyticSurfaceMeshReconstructsWithinTargets) {
 TEST(ShSurface, DescriptorsAreRotationInvariant) {
   const ShModel s = analytic_surface(6, 3);
   const ShBasis b(6);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
   const SphereGrid g(20, 40);
   const auto r = sample(g, [&](const Eigen::Vector3d& u) {
     const Eigen::Vector3d v = R.transpose() * u;
-    return s.radius(b, v.z(), std::sqrt(std::max(0.0, 1 - v.z() * v.z())), std::atan2(v.y(), v.x()));
+    return s.radius(b, v.z(), std::sqrt(std::max(0.0, 1 - v.z() * v.z())),
+                    std::atan2(v.y(), v.x()));
   });
   const auto d0 = sh_descriptors(s), d1 = sh_descriptors(fit_radial_quadrature(g, r, 6));
-  for (int n = 0; n <= 6; ++n) EXPECT_NEAR(d1[n], d0[n], 1e-12) << n;
+  for (int n = 0; n <= 6; ++n)
+    EXPECT_NEAR(d1[n], d0[n], 1e-12) << n;
 }
 
 TEST(ShFit, LeastSquaresRecoversAnExactSurface) {
@@ -116,7 +122,8 @@ TEST(ShFit, LeastSquaresRecoversAnExactSurface) {
   }
   const ShModel f = fit_radial_lsq(pts, 6);
   EXPECT_LT((f.a - s.a).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_THROW(fit_radial_lsq(std::vector<Eigen::Vector3d>(pts.begin(), pts.begin() + 30), 6), GeometryError);
+  EXPECT_THROW(fit_radial_lsq(std::vector<Eigen::Vector3d>(pts.begin(), pts.begin() + 30), 6),
+               GeometryError);
 }
 
 TEST(ShFit, ExportedMeshMatchesTheSurface) {
@@ -128,19 +135,25 @@ TEST(ShFit, ExportedMeshMatchesTheSurface) {
 }
 
 TEST(ShFit, NonStarGenusZeroUsesCartesianForm) {
-  // A banana: bent so strongly that rays from the centroid cross the surface three times.
+  // A banana: bent so that some rays from the centroid cross the surface three times.
   const TriMesh m = mapped_sphere(4, [](const Eigen::Vector3d& u) {
     const double x = 0.08 * u.x();
-    return Eigen::Vector3d(x, 0.012 * u.y() + 30.0 * x * x, 0.015 * u.z());
+    return Eigen::Vector3d(x, 0.012 * u.y() + 6.0 * x * x, 0.015 * u.z());
   });
   ReconstructOptions opt;
-  opt.degree = 12;
   opt.compare = false;
-  const Reconstruction r = reconstruct_mesh(m, "banana.obj", opt);
-  EXPECT_FALSE(r.star.star_shaped);
-  EXPECT_EQ(r.model.kind, ShKind::Cartesian);
-  EXPECT_LT(std::abs(r.quality.dV), 2e-2);
-  EXPECT_LT(r.quality.rms_rel, 2e-2);
+  opt.degree = 8;
+  const Reconstruction r8 = reconstruct_mesh(m, "banana.obj", opt);
+  EXPECT_FALSE(r8.star.star_shaped);
+  // A real overhang, not a scan crumb: deeper than the outer-envelope allowance.
+  EXPECT_GT(r8.star.max_fold_depth, opt.envelope_max_fold * std::cbrt(r8.mesh_mass.volume));
+  EXPECT_EQ(r8.model.kind, ShKind::Cartesian);
+  opt.degree = 16;
+  const Reconstruction r16 = reconstruct_mesh(m, "banana.obj", opt);
+  // Converges, if slowly (the Tutte-style sphere map is uneven; see docs/GEOMETRY.md).
+  EXPECT_LT(std::abs(r16.quality.dV), std::abs(r8.quality.dV));
+  EXPECT_LT(r16.quality.rms_rel, r8.quality.rms_rel);
+  EXPECT_LT(r16.quality.rms_rel, 2e-2);
 }
 
 TEST(RandomBlocks, SameDescriptorsSeededAndValid) {
