@@ -7,6 +7,7 @@ add_library(rocklab_engine STATIC
   search/neighbour_list.cpp
   record/history.cpp
   record/vtu_writer.cpp
+  record/crack_writer.cpp
   lab/probes.cpp
   lab/run.cpp
 )

@@ -2,6 +2,7 @@
 // builder; the Simulation takes it over.
 #pragma once
 
+#include "bond/bond.hpp"
 #include "boundary/wall.hpp"
 #include "core/material.hpp"
 #include "core/particles.hpp"
@@ -26,6 +27,8 @@ struct Scene {
   std::vector<Material> materials;
   Particles particles;
   std::vector<Wall> walls;
+  std::vector<BondParams> bond_groups; // parameter groups the bonds refer to
+  BondList bonds;                      // bonds present at the start (e.g. a loaded specimen)
 };
 
 } // namespace rl

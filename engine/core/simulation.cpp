@@ -1,5 +1,6 @@
 #include "core/simulation.hpp"
 
+#include "bond/bond_registry.hpp"
 #include "contact/registry.hpp"
 #include "core/error.hpp"
 
@@ -90,6 +91,21 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   skin_ = opt.skin > 0 ? opt.skin : 0.15 * rmean;
   (void)rmin;
 
+  for (const auto& g : scene_.bond_groups)
+    if (!(g.kn > 0) || !(g.ks >= 0)) throw SceneError("bond group '" + g.name + "': kn must be > 0 and ks >= 0");
+  {
+    BondList& B = scene_.bonds;
+    for (std::size_t b = 0; b < B.size(); ++b) {
+      if (B.i[b] >= P.size() || B.j[b] >= P.size() || B.i[b] == B.j[b])
+        throw SceneError("bond " + std::to_string(b) + ": particle index out of range");
+      if (B.group[b] >= scene_.bond_groups.size()) throw SceneError("bond " + std::to_string(b) + ": unknown group");
+      if (B.model[b] >= kBondModelCount) throw SceneError("bond " + std::to_string(b) + ": unknown model");
+      if (B.i[b] > B.j[b]) std::swap(B.i[b], B.j[b]);
+    }
+    B.force.assign(B.size(), Vec3{});
+    B.torque_i.assign(B.size(), Vec3{});
+    B.torque_j.assign(B.size(), Vec3{});
+  }
   acc_prev_.assign(P.size(), Vec3{});
   alpha_prev_.assign(P.size(), Vec3{});
   wall_contacts_.resize(scene_.walls.size());
@@ -124,11 +140,19 @@ void Simulation::compute_critical_dt(bool initial) {
   for (std::size_t p = 0; p < C.size(); ++p) {
     const auto i = C.i[p], j = C.j[p];
     const double rs = P.radius[i] + P.radius[j];
-    if (norm2(P.pos[j] - P.pos[i]) >= rs * rs) continue;
+    if (C.bonded[p] || norm2(P.pos[j] - P.pos[i]) >= rs * rs) continue;
     const ContactParams cp = params(P.material[i], P.material[j]);
     kt[i] += cp.kn, kt[j] += cp.kn;
     kr[i] += cp.ks * P.radius[i] * P.radius[i];
     kr[j] += cp.ks * P.radius[j] * P.radius[j];
+  }
+  const BondList& B = scene_.bonds;
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    const BondParams& g = scene_.bond_groups[B.group[b]];
+    const auto i = B.i[b], j = B.j[b];
+    kt[i] += g.kn, kt[j] += g.kn;
+    kr[i] += g.ks * P.radius[i] * P.radius[i] + g.kr;
+    kr[j] += g.ks * P.radius[j] * P.radius[j] + g.kr;
   }
   for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
     const Wall& wall = scene_.walls[w];
@@ -186,6 +210,15 @@ void Simulation::rebuild() {
   next.torque_j.assign(np, Vec3{});
   next.fn.assign(np, 0.0);
   next.touching.assign(np, 0);
+  next.bonded.assign(np, 0);
+  if (!scene_.bonds.i.empty()) {
+    if (!bonds_indexed_) index_bonds();
+#pragma omp parallel for schedule(static) if (np > 8192)
+    for (std::size_t p = 0; p < np; ++p) {
+      const std::uint64_t key = std::uint64_t(next.i[p]) << 32 | next.j[p];
+      next.bonded[p] = std::binary_search(bond_keys_.begin(), bond_keys_.end(), key);
+    }
+  }
   const ContactList& old = contacts_;
   if (old.size() > 0 && old.first.size() == n + 1) {
 #pragma omp parallel for schedule(dynamic, 512) if (n > 2048)
@@ -266,6 +299,7 @@ void Simulation::contact_stage() {
     double e_s = 0, e_v = 0, e_f = 0, bad = 0;
     const std::size_t end = std::min(np, (b + 1) * kBlock);
     for (std::size_t p = b * kBlock; p < end; ++p) {
+      if (C.bonded[p]) continue; // the bond model owns this pair
       const std::uint32_t i = C.i[p], j = C.j[p];
       const Vec3 d = P.pos[j] - P.pos[i];
       const double rs = P.radius[i] + P.radius[j];
@@ -553,6 +587,7 @@ void Simulation::step() {
   }
   if (need_rebuild_) rebuild();
   contact_stage();
+  if (!scene_.bonds.i.empty()) bond_stage();
   if (!scene_.walls.empty()) wall_stage();
   integrate_stage();
   if (!scene_.walls.empty()) move_walls();
@@ -575,6 +610,164 @@ Vec3 Simulation::angular_velocity(std::size_t i) const {
 }
 
 Ledger Simulation::ledger() const { return acc_; }
+
+void Simulation::index_bonds() {
+  const BondList& B = scene_.bonds;
+  const std::size_t n = scene_.particles.size(), nb = B.size();
+  bond_keys_.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) bond_keys_[b] = std::uint64_t(B.i[b]) << 32 | B.j[b];
+  std::sort(bond_keys_.begin(), bond_keys_.end());
+  if (std::adjacent_find(bond_keys_.begin(), bond_keys_.end()) != bond_keys_.end())
+    throw SceneError("two bonds join the same pair of particles");
+  bond_adj_first_.assign(n + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) ++bond_adj_first_[B.i[b] + 1], ++bond_adj_first_[B.j[b] + 1];
+  for (std::size_t k = 0; k < n; ++k) bond_adj_first_[k + 1] += bond_adj_first_[k];
+  bond_adj_.resize(2 * nb);
+  std::vector<std::uint32_t> fill(bond_adj_first_.begin(), bond_adj_first_.end() - 1);
+  for (std::size_t b = 0; b < nb; ++b) {
+    bond_adj_[fill[B.i[b]]++] = std::uint32_t(b << 1);
+    bond_adj_[fill[B.j[b]]++] = std::uint32_t(b << 1 | 1);
+  }
+  bonds_indexed_ = true;
+}
+
+std::size_t Simulation::add_bond(std::uint32_t i, std::uint32_t j, std::uint8_t model, std::uint16_t group,
+                                 BondFamily family) {
+  auto& P = scene_.particles;
+  if (i == j || i >= P.size() || j >= P.size()) throw SceneError("add_bond: particle index out of range");
+  if (model >= kBondModelCount)
+    throw SceneError("add_bond: unknown bond model index (known: " + bond_model_names() + ")");
+  if (group >= scene_.bond_groups.size()) throw SceneError("add_bond: unknown bond group index");
+  if (i > j) std::swap(i, j);
+  BondList& B = scene_.bonds;
+  B.i.push_back(i);
+  B.j.push_back(j);
+  B.model.push_back(model);
+  B.group.push_back(group);
+  B.family.push_back(family);
+  B.intact.push_back(1);
+  BondState st;
+  const double gap = norm(P.pos[j] - P.pos[i]) - P.radius[i] - P.radius[j];
+  st.aux[0] = std::max(gap, 0.0); // bonded across a gap: force-free at the start
+  B.state.push_back(st);
+  B.force.push_back({});
+  B.torque_i.push_back({});
+  B.torque_j.push_back({});
+  bonds_indexed_ = false;
+  need_rebuild_ = true;
+  return B.size() - 1;
+}
+
+std::size_t Simulation::bond_contacts(double gap_tolerance, std::uint8_t model, std::uint16_t group,
+                                      BondFamily family) {
+  if (gap_tolerance > skin_)
+    throw SceneError("bond_contacts: the gap tolerance must not exceed the Verlet skin (" + fmt_g(skin_) + " m)");
+  if (need_rebuild_ || !bonds_indexed_) rebuild();
+  const auto& P = scene_.particles;
+  const ContactList C = contacts_; // copy: add_bond invalidates nothing here, but stay simple
+  std::size_t made = 0;
+  for (std::size_t p = 0; p < C.size(); ++p) {
+    if (C.bonded[p]) continue;
+    const auto i = C.i[p], j = C.j[p];
+    const double gap = norm(P.pos[j] - P.pos[i]) - P.radius[i] - P.radius[j];
+    if (gap < gap_tolerance) {
+      add_bond(i, j, model, group, family);
+      ++made;
+    }
+  }
+  index_bonds();
+  rebuild();
+  compute_critical_dt(true);
+  if (dt_ > dt_critical_) dt_ = scene_.options.time_step > 0 ? dt_ : scene_.options.safety_factor * dt_critical_;
+  return made;
+}
+
+void Simulation::bond_stage() {
+  Timer timer(times_.bonds);
+  if (!bonds_indexed_) index_bonds();
+  auto& P = scene_.particles;
+  BondList& B = scene_.bonds;
+  const std::size_t nbond = B.size();
+  const double dt = dt_;
+  const std::size_t nb = blocks_of(nbond);
+  std::vector<double> buf(5 * nb, 0.0); // strain, viscous, friction, released, (unused)
+  std::vector<std::vector<Crack>> block_cracks(nb);
+#pragma omp parallel for schedule(static) if (nb > 1)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double* out = &buf[5 * b];
+    const std::size_t end = std::min(nbond, (b + 1) * kBlock);
+    for (std::size_t q = b * kBlock; q < end; ++q) {
+      const std::uint32_t i = B.i[q], j = B.j[q];
+      const Vec3 d = P.pos[j] - P.pos[i];
+      const double dist = norm(d);
+      BondKinematics k;
+      k.n = dist > 0 ? d / dist : Vec3{0, 0, 1};
+      k.gap = dist - P.radius[i] - P.radius[j];
+      k.ri = P.radius[i];
+      k.rj = P.radius[j];
+      const double li = k.ri + 0.5 * k.gap, lj = k.rj + 0.5 * k.gap;
+      k.v_rel = (P.vel[j] - cross(P.omega[j], k.n * lj)) - (P.vel[i] + cross(P.omega[i], k.n * li));
+      k.w_rel = P.omega[j] - P.omega[i];
+      k.w_twist = (P.omega[i] + P.omega[j]) * 0.5;
+      k.m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+      k.dt = dt;
+      const BondParams& g = scene_.bond_groups[B.group[q]];
+      k.v_rel_now = k.v_rel;
+      if (g.beta_n > 0 || g.beta_s > 0) {
+        const double h = 0.5 * dt;
+        const Vec3 wi = P.omega[i] + alpha_prev_[i] * h, wj = P.omega[j] + alpha_prev_[j] * h;
+        k.v_rel_now = (P.vel[j] + acc_prev_[j] * h - cross(wj, k.n * lj)) -
+                      (P.vel[i] + acc_prev_[i] * h + cross(wi, k.n * li));
+      }
+      BondResult r;
+      const bool intact = B.intact[q];
+      dispatch_bond(B.model[q], k, g, B.state[q], intact, r);
+      if (intact && r.broke != BreakMode::None) {
+        B.intact[q] = 0;
+        block_cracks[b].push_back(Crack{time_, P.pos[i] + k.n * li, k.n,
+                                        g.radius_multiplier * std::min(k.ri, k.rj), r.broke, B.family[q],
+                                        B.model[q], P.id[i], P.id[j]});
+      }
+      B.force[q] = r.force;
+      B.torque_j[q] = cross(k.n * (-lj), r.force) + r.moment;
+      B.torque_i[q] = cross(k.n * li, -r.force) - r.moment;
+      out[0] += r.e_strain;
+      out[1] += r.de_visc;
+      out[2] += r.de_fric;
+      out[3] += r.e_released;
+    }
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    strain_now_ += buf[5 * b];
+    acc_.dissipated_viscous += buf[5 * b + 1];
+    acc_.dissipated_friction += buf[5 * b + 2];
+    acc_.dissipated_bond += buf[5 * b + 3];
+    cracks_.insert(cracks_.end(), block_cracks[b].begin(), block_cracks[b].end());
+  }
+  const std::size_t n = P.size();
+#pragma omp parallel for schedule(static) if (n > 2048)
+  for (std::size_t a = 0; a < n; ++a) {
+    Vec3 f{}, t{};
+    for (std::uint32_t s = bond_adj_first_[a]; s < bond_adj_first_[a + 1]; ++s) {
+      const std::uint32_t e = bond_adj_[s], q = e >> 1;
+      if (e & 1) {
+        f += B.force[q];
+        t += B.torque_j[q];
+      } else {
+        f -= B.force[q];
+        t += B.torque_i[q];
+      }
+    }
+    P.force[a] += f;
+    P.torque[a] += t;
+  }
+}
+
+std::size_t BondList::intact_count() const {
+  std::size_t c = 0;
+  for (auto v : intact) c += v;
+  return c;
+}
 
 std::size_t Simulation::touching_contacts() const {
   std::size_t c = 0;

@@ -22,6 +22,7 @@ struct ContactList {
   std::vector<Vec3> torque_i, torque_j; // N m
   std::vector<double> fn;               // elastic normal force, compression positive
   std::vector<std::uint8_t> touching;
+  std::vector<std::uint8_t> bonded;     // the pair has a bond: the bond model acts, not this list
   std::vector<std::uint32_t> first;     // pairs of smaller index i: first[i] .. first[i+1]
   std::size_t size() const { return i.size(); }
 };
@@ -36,7 +37,7 @@ struct WallContacts {
 };
 
 struct StageTimes { // seconds spent per stage, cumulative
-  double search = 0, contacts = 0, walls = 0, integrate = 0;
+  double search = 0, contacts = 0, bonds = 0, walls = 0, integrate = 0;
 };
 
 class Simulation {
@@ -79,6 +80,16 @@ public:
   // The ledger describes the state at the last force evaluation, one step before time().
   double ledger_time() const { return started_ ? time_ - dt_ : 0.0; }
 
+  // Bonds. add_bond() bonds one pair; bond_contacts() bonds every pair whose surfaces are closer
+  // than gap_tolerance (< the Verlet skin) and returns how many it made.
+  std::size_t add_bond(std::uint32_t i, std::uint32_t j, std::uint8_t model, std::uint16_t group,
+                       BondFamily family = BondFamily::Matrix);
+  std::size_t bond_contacts(double gap_tolerance, std::uint8_t model, std::uint16_t group,
+                            BondFamily family = BondFamily::Matrix);
+  const BondList& bonds() const { return scene_.bonds; }
+  const std::vector<Crack>& cracks() const { return cracks_; }
+  double skin() const { return skin_; }
+
   // Sets the reference state for displacement fields to the current positions.
   void set_reference();
   // Changes the time step (e.g. after a lab phase); refused above the critical step.
@@ -88,6 +99,8 @@ private:
   void rebuild();
   void contact_stage();
   void wall_stage();
+  void bond_stage();
+  void index_bonds();
   void integrate_stage();
   void move_walls();
   void compute_critical_dt(bool initial);
@@ -100,6 +113,10 @@ private:
   ContactList contacts_;
   std::vector<WallContacts> wall_contacts_;
   std::vector<std::uint32_t> adj_first_, adj_;   // per particle: its pairs (pair << 1 | is_j)
+  std::vector<std::uint32_t> bond_adj_first_, bond_adj_; // the same for bonds
+  std::vector<std::uint64_t> bond_keys_;         // sorted (i << 32 | j) of all bonds
+  bool bonds_indexed_ = false;
+  std::vector<Crack> cracks_;
   std::vector<Vec3> pos_at_build_;
   std::vector<Vec3> acc_prev_, alpha_prev_;       // accelerations of the last step (dashpot velocity estimate)
   std::vector<double> wall_shift_;               // wall motion since the last build

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/simulation.hpp"
+#include "record/crack_writer.hpp"
 #include "record/history.hpp"
 #include "record/vtu_writer.hpp"
 
@@ -36,6 +37,8 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, con
 
   std::optional<HistoryWriter> history;
   if (hist_every) history.emplace((fs::path(opt.out_dir) / "history.csv").string(), sim, raw);
+  std::optional<CrackWriter> cracks;
+  if (!sim.bonds().i.empty()) cracks.emplace((fs::path(opt.out_dir) / "cracks.csv").string());
   std::optional<PvdWriter> pvd;
   if (snap_every) {
     fs::create_directories(fs::path(opt.out_dir) / "snapshots");
@@ -68,7 +71,10 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, con
         stop = stop || p->wants_stop();
       }
       const bool last = k == total || stop;
-      if (history && (k % hist_every == 0 || last || k == 1)) history->write(sim);
+      if (history && (k % hist_every == 0 || last || k == 1)) {
+        history->write(sim);
+        if (cracks) cracks->flush(sim);
+      }
       if (snap_every && (k % snap_every == 0 || last)) snapshot();
       if (opt.progress && (k % progress_every == 0 || last)) opt.progress(sim, double(k) / double(total));
       if (stop) {
@@ -81,6 +87,7 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, con
     out.error = e.what();
     if (history) history->write(sim);
   }
+  if (cracks) cracks->flush(sim);
   out.steps = sim.steps() - start_step;
   out.history_rows = history ? history->rows() : 0;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -130,12 +137,19 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
   s["time_step_warnings"] = sim.dt_warnings();
   s["neighbour_rebuilds"] = sim.rebuilds();
   s["touching_contacts"] = sim.touching_contacts();
+  if (!sim.bonds().i.empty()) {
+    std::size_t tensile = 0;
+    for (const auto& c : sim.cracks()) tensile += c.mode == BreakMode::Tensile;
+    s["bonds"] = {{"total", sim.bonds().size()}, {"intact", sim.bonds().intact_count()},
+                  {"cracks", sim.cracks().size()}, {"tensile_cracks", tensile},
+                  {"shear_cracks", sim.cracks().size() - tensile}};
+  }
   s["threads"] = omp_get_max_threads();
   s["wall_seconds"] = o.wall_seconds;
   s["particle_steps_per_second"] =
       o.wall_seconds > 0 ? double(sim.particles().size()) * double(o.steps) / o.wall_seconds : 0;
   const auto& T = sim.stage_times();
-  s["stage_seconds"] = {{"search", T.search}, {"contacts", T.contacts}, {"walls", T.walls}, {"integrate", T.integrate}};
+  s["stage_seconds"] = {{"search", T.search}, {"contacts", T.contacts}, {"bonds", T.bonds}, {"walls", T.walls}, {"integrate", T.integrate}};
   s["outputs"] = {{"snapshots", o.snapshots}, {"history_rows", o.history_rows}};
   const Ledger L = sim.ledger();
   s["energy"] = {{"time", sim.ledger_time()},
@@ -146,6 +160,7 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
                  {"dissipated_viscous", L.dissipated_viscous},
                  {"dissipated_friction", L.dissipated_friction},
                  {"dissipated_local", L.dissipated_local},
+                 {"dissipated_bond", L.dissipated_bond},
                  {"wall_work", L.wall_work},
                  {"total", L.total()}};
   nlohmann::json r = nlohmann::json::object();

@@ -12,10 +12,13 @@ struct Ledger {
   double dissipated_viscous = 0;  // contact dashpots (Eqs. 8-9), cumulative
   double dissipated_friction = 0; // Coulomb slip, cumulative
   double dissipated_local = 0;    // local non-viscous damping, cumulative
+  double dissipated_bond = 0;     // strain energy released by bond breakage, cumulative
   double wall_work = 0;           // work done on the particles by moving walls, cumulative
 
   double kinetic() const { return kinetic_translation + kinetic_rotation; }
-  double dissipated() const { return dissipated_viscous + dissipated_friction + dissipated_local; }
+  double dissipated() const {
+    return dissipated_viscous + dissipated_friction + dissipated_local + dissipated_bond;
+  }
   // Left side of Eq. 4 minus the work put in: constant for an exact integration.
   double total() const { return kinetic() + strain + potential + dissipated() - wall_work; }
 };

@@ -116,6 +116,16 @@ void write_contacts_vtp(const std::string& path, const Simulation& sim) {
     fs.push_back(norm(f - d * dot(f, d)));
     bonded.push_back(0);
   }
+  const BondList& B = sim.bonds();
+  for (std::size_t q = 0; q < B.size(); ++q) {
+    if (!B.intact[q]) continue;
+    conn.push_back(B.i[q]);
+    conn.push_back(B.j[q]);
+    offs.push_back(std::int64_t(conn.size()));
+    fn.push_back(B.state[q].fn);
+    fs.push_back(norm(B.state[q].fs));
+    bonded.push_back(1);
+  }
   Appended a;
   std::ostringstream x;
   x << header("PolyData") << "<PolyData>\n<FieldData>\n"
