@@ -1,9 +1,56 @@
 # render/: off-screen VTK pictures and videos from run snapshots. Never links into engine/.
+# Reads only the files of a run directory (docs/OUTPUTS.md); see docs/RENDER.md.
 set(ROCKLAB_HAVE_RENDER OFF PARENT_SCOPE)
-find_package(VTK 9 QUIET)
-if(NOT VTK_FOUND)
+find_package(VTK 9 QUIET COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersSources FiltersGeneral
+  IOXML IOImage RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+endif()
+if(NOT VTK_FOUND OR NOT OSMESA_FOUND)
   message(WARNING "render/ disabled: needs VTK 9 (libvtk9-dev) and OSMesa (libosmesa6-dev)")
   return()
 endif()
 set(ROCKLAB_HAVE_RENDER ON PARENT_SCOPE)
-# (library target rocklab_render is defined here)
+
+add_library(rocklab_render STATIC
+  backend/glx_shim.c
+  backend/render_context.cpp
+  io/csv.cpp
+  io/run_dir.cpp
+  io/history.cpp
+  io/snapshot.cpp
+  scene/colour.cpp
+  scene/camera.cpp
+  scene/visibility.cpp
+  scene/particles.cpp
+  scene/cracks.cpp
+  scene/forces.cpp
+  scene/pressure.cpp
+  scene/walls.cpp
+  scene/overlay.cpp
+  export/vtp_export.cpp
+  video/ffmpeg.cpp
+  plot/history_plots.cpp
+  frame_renderer.cpp
+  series.cpp
+)
+target_include_directories(rocklab_render PUBLIC ${PROJECT_SOURCE_DIR})
+# OSMesa must come before VTK (and so before libGL/libOpenGL) on the link line: the GL 1.1 entry
+# points VTK calls directly then resolve to OSMesa's dispatch, which also serves Mesa's GLX driver.
+target_link_libraries(rocklab_render
+  PUBLIC PkgConfig::OSMESA ${VTK_LIBRARIES}
+  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} Threads::Threads)
+# The shim answers GLEW's GLX queries while an OSMesa context is current (backend/glx_shim.c).
+# Its symbols live in the executable, so they must be exported to take precedence over libGLX.
+target_link_options(rocklab_render INTERFACE
+  "LINKER:--export-dynamic-symbol=glXGetCurrentDisplay"
+  "LINKER:--export-dynamic-symbol=glXQueryVersion"
+  "LINKER:--export-dynamic-symbol=glXGetClientString"
+  "LINKER:--export-dynamic-symbol=glXGetProcAddress"
+  "LINKER:--export-dynamic-symbol=glXGetProcAddressARB")
+# Without the VTK object factories, vtkPolyDataMapper::New() etc. return abstract objects that
+# silently draw nothing; autoinit registers the OpenGL2 overrides in every consumer.
+vtk_module_autoinit(TARGETS rocklab_render MODULES ${VTK_LIBRARIES})

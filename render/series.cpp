@@ -1,0 +1,101 @@
+#include "render/series.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
+
+#include "render/io/snapshot.hpp"
+#include "render/plot/history_plots.hpp"
+#include "render/scene/forces.hpp"
+#include "render/scene/pressure.hpp"
+
+namespace fs = std::filesystem;
+
+namespace rl::render {
+
+std::pair<double, double> series_range(const std::vector<SnapshotEntry>& snaps,
+                                       const FrameOptions& f) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  vtkSmartPointer<vtkUnstructuredGrid> ref;
+  if (f.field == Field::Displacement && !f.reference_vtu.empty())
+    ref = read_particles(f.reference_vtu, {"id", "displacement"});
+  for (const auto& s : snaps) {
+    switch (f.field) {
+    case Field::Displacement: {
+      auto g = read_particles(s.vtu, {"displacement"});
+      for (double v : displacement_values(g, f.component, ref, s.vtu)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      break;
+    }
+    case Field::Pressure: {
+      const auto [a, b] = pressure_range(read_fluid(s.fluid));
+      lo = std::min(lo, a);
+      hi = std::max(hi, b);
+      break;
+    }
+    case Field::Forces:
+      lo = 0.0;
+      hi = std::max(hi, max_abs_normal_force(read_contacts(s.contacts)));
+      break;
+    case Field::Cracks:
+      return {0.0, 0.0};
+    }
+  }
+  if (lo > hi) return {0.0, 0.0};
+  if (f.field == Field::Displacement && f.component == Component::Magnitude) lo = 0.0;
+  return {lo, hi};
+}
+
+SeriesResult render_series(const std::string& run_dir, const SeriesOptions& so) {
+  if (!fs::is_directory(run_dir))
+    throw std::runtime_error(run_dir + ": not a directory (expected a run directory)");
+  if (so.every < 1) throw std::runtime_error("--every must be >= 1");
+  const auto all = read_pvd(run_dir + "/particles.pvd");
+  std::vector<SnapshotEntry> snaps;
+  for (std::size_t i = 0; i < all.size(); i += static_cast<std::size_t>(so.every))
+    snaps.push_back(all[i]);
+  const std::string out = so.out_dir.empty() ? run_dir + "/render" : so.out_dir;
+  fs::create_directories(out);
+
+  FrameOptions fo = so.frame;
+  if (fo.run_dir.empty()) fo.run_dir = run_dir;
+  if (so.reference_index >= 0) {
+    if (static_cast<std::size_t>(so.reference_index) >= all.size())
+      throw std::runtime_error(run_dir + "/particles.pvd: reference snapshot " +
+                               std::to_string(so.reference_index) + " does not exist (" +
+                               std::to_string(all.size()) + " snapshots)");
+    fo.reference_vtu = all[static_cast<std::size_t>(so.reference_index)].vtu;
+  }
+  SeriesResult r;
+  if (!fo.range && fo.field != Field::Cracks) fo.range = series_range(snaps, fo);
+  if (fo.range) r.range = *fo.range;
+
+  FrameRenderer renderer(fo);
+  const std::string field = field_name(fo.field);
+  double total = 0.0;
+  char name[96];
+  for (std::size_t i = 0; i < snaps.size(); ++i) {
+    std::snprintf(name, sizeof name, "/%s_%06zu.png", field.c_str(), i);
+    const FrameInfo info = renderer.render_snapshot(snaps[i].vtu, out + name);
+    total += info.seconds;
+    r.frames.push_back(out + name);
+  }
+  r.mean_frame_seconds = snaps.empty() ? 0.0 : total / static_cast<double>(snaps.size());
+  if (so.video && !r.frames.empty()) {
+    r.video = out + "/" + field + ".mp4";
+    encode_mp4(out + "/" + field + "_%06d.png", r.video, so.video_options);
+  }
+  if (so.plots)
+    r.plots = history_plots(run_dir + "/history.csv", out, std::min(fo.width, 1200),
+                            std::min(fo.height, 800), fo.backend);
+  if (so.export_vtk) r.exported = export_run(run_dir, all, out);
+  return r;
+}
+
+}  // namespace rl::render
