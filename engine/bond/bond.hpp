@@ -39,6 +39,10 @@ struct BondParams {
   // Smooth joint: the joint plane's unit normal (the bond acts along it, not the centre line)
   Vec3 joint_normal{0, 0, 1};
   double extra[4] = {0, 0, 0, 0}; // model-specific
+  // New bond model after breakage: false = the bilinear residual envelope of ch. I Eq. 5 (same
+  // frictions tan_phi1/tan_phi2 as the peak envelope, no cohesion); true = the single residual
+  // friction tan_phi_r of ch. II Eq. II.5.
+  bool residual_single_friction = false;
 };
 
 // Kinematics of a bonded pair at step n (i -> j).

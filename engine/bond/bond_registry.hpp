@@ -4,6 +4,8 @@
 #pragma once
 
 #include "bond/contact_bond.hpp"
+#include "bond/new_bond.hpp"
+#include "bond/parallel_bond.hpp"
 
 #include <cstdint>
 #include <string>
@@ -13,7 +15,7 @@
 
 namespace rl {
 
-using BondModels = std::tuple<ContactBond /* register new bond models here */>;
+using BondModels = std::tuple<ContactBond, NewBond, ParallelBond /* register new bond models here */>;
 
 inline constexpr std::size_t kBondModelCount = std::tuple_size_v<BondModels>;
 

@@ -1,0 +1,119 @@
+// Parallel bond model (PBM, Potyondy & Cundall 2004, the PBM that ch. I compares against): a
+// cemented disc of radius R_bar = radius_multiplier x min(r_i, r_j) between the grains, acting in
+// parallel with the grains' own linear contact. The cement carries force and moment built up
+// incrementally from bonding (stiffnesses per unit area, kn_bar and ks_bar in Pa/m):
+//   dF_n = kn_bar A du_n,  dF_s = -ks_bar A du_s,  dM_t = -ks_bar J dtheta_t,  dM_b = -kn_bar I
+//   dtheta_b
+// with A = pi R^2, I = pi R^4 / 4, J = pi R^4 / 2. It breaks when the largest stresses on its
+// rim reach the strengths:
+//   tension: sigma_max = -F_n / A + |M_b| R / I >= sigma_bar
+//   shear:   tau_max   = |F_s| / A + |M_t| R / J >= tau_bar
+// The grains' linear contact (kn, ks of the bond group, friction tan_phi_r, no tension) acts
+// whenever they overlap, before and after breakage; the bond owns the pair, so it is computed
+// here. For the critical step set BondParams::kr = kn_bar I of the largest bond
+// (parallel_bond_kr() in lab/calibration.hpp); the engine adds kn, not kn_bar A, to the
+// translational stiffness, so keep a safety factor (see docs/TRIAXIAL.md).
+//
+// State: fn = cement normal force, fs = cement shear force, moment = cement moment (on j);
+// aux[0..2] = shear force of the grains' contact, aux[3] = its normal force.
+#pragma once
+
+#include "bond/bond_kernel.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string_view>
+
+namespace rl {
+
+struct ParallelBondSection {
+  double radius, area, inertia, polar;
+};
+
+inline ParallelBondSection parallel_bond_section(const BondParams& p, double ri, double rj) {
+  const double R = p.radius_multiplier * std::min(ri, rj);
+  const double R2 = R * R;
+  return {R, std::numbers::pi * R2, 0.25 * std::numbers::pi * R2 * R2,
+          0.5 * std::numbers::pi * R2 * R2};
+}
+
+// The grains' linear contact of a parallel-bonded pair: compression only, Coulomb slip with
+// tan_phi_r. Fills r.force (elastic part), e_strain, de_fric; shear kept in s.aux[0..2].
+inline void parallel_bond_grain_contact(const BondKinematics& k, const BondParams& p, BondState& s,
+                                        BondResult& r, const Vec3& vs) {
+  Vec3 fs{s.aux[0], s.aux[1], s.aux[2]};
+  if (k.gap >= 0) {
+    if (p.ks > 0) r.de_fric += 0.5 * norm2(fs) / p.ks;
+    s.aux[0] = s.aux[1] = s.aux[2] = s.aux[3] = 0;
+    return;
+  }
+  const double fn = -p.kn * k.gap;
+  fs = rotate_shear_into_plane(fs, k.n, k.w_twist, k.dt) - vs * (p.ks * k.dt);
+  const double cap = p.tan_phi_r * fn, f2 = norm2(fs);
+  if (f2 > cap * cap) {
+    r.de_fric += p.ks > 0 ? (f2 - cap * cap) / (2 * p.ks) : 0;
+    fs *= f2 > 0 ? cap / std::sqrt(f2) : 0.0;
+  }
+  s.aux[0] = fs.x, s.aux[1] = fs.y, s.aux[2] = fs.z, s.aux[3] = fn;
+  r.force += k.n * fn + fs;
+  r.e_strain += 0.5 * fn * fn / p.kn + (p.ks > 0 ? 0.5 * norm2(fs) / p.ks : 0);
+}
+
+inline double parallel_bond_energy(const BondParams& p, const ParallelBondSection& c,
+                                   const BondState& s, const Vec3& n) {
+  const double mt = dot(s.moment, n);
+  const Vec3 mb = s.moment - n * mt;
+  double e = 0.5 * s.fn * s.fn / (p.kn_bar * c.area) + 0.5 * norm2(mb) / (p.kn_bar * c.inertia);
+  if (p.ks_bar > 0)
+    e += 0.5 * norm2(s.fs) / (p.ks_bar * c.area) + 0.5 * mt * mt / (p.ks_bar * c.polar);
+  return e;
+}
+
+struct ParallelBond {
+  static constexpr std::string_view name = "parallel_bond";
+
+  static void compute(const BondKinematics& k, const BondParams& p, BondState& s, bool intact,
+                      BondResult& r) {
+    const double vn = dot(k.v_rel, k.n);
+    const Vec3 vs = k.v_rel - k.n * vn;
+    r.force = Vec3{};
+    r.moment = Vec3{};
+    r.e_strain = 0;
+    if (intact) {
+      const ParallelBondSection c = parallel_bond_section(p, k.ri, k.rj);
+      // Cement: incremental force and moment, kept in the rotating bond frame.
+      s.fn -= p.kn_bar * c.area * vn * k.dt;
+      s.fs = rotate_shear_into_plane(s.fs, k.n, k.w_twist, k.dt) - vs * (p.ks_bar * c.area * k.dt);
+      const double mt_old = dot(s.moment, k.n);
+      Vec3 mb = rotate_shear_into_plane(s.moment - k.n * mt_old, k.n, k.w_twist, k.dt);
+      const double wt = dot(k.w_rel, k.n);
+      const Vec3 wb = k.w_rel - k.n * wt;
+      mb -= wb * (p.kn_bar * c.inertia * k.dt);
+      const double mt = mt_old - wt * p.ks_bar * c.polar * k.dt;
+      s.moment = k.n * mt + mb;
+      const double sigma = -s.fn / c.area + norm(mb) * c.radius / c.inertia;
+      const double tau = norm(s.fs) / c.area + std::abs(mt) * c.radius / c.polar;
+      if (sigma >= p.sigma_bar)
+        r.broke = BreakMode::Tensile;
+      else if (tau >= p.tau_bar)
+        r.broke = BreakMode::Shear;
+      if (r.broke == BreakMode::None) {
+        r.force = k.n * s.fn + s.fs;
+        r.moment = s.moment;
+        r.e_strain = parallel_bond_energy(p, c, s, k.n);
+      } else { // the cement is gone; its strain energy is released
+        r.e_released = parallel_bond_energy(p, c, s, k.n);
+        s.fn = 0;
+        s.fs = s.moment = Vec3{};
+      }
+    }
+    parallel_bond_grain_contact(k, p, s, r, vs);
+    r.intact_after = intact && r.broke == BreakMode::None;
+    const Vec3 fd = bond_dashpot(k, p, true);
+    r.de_visc = -0.5 * dot(s.damp + fd, k.v_rel) * k.dt;
+    s.damp = fd;
+    r.force += fd;
+  }
+};
+
+} // namespace rl
