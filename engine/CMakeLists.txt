@@ -10,6 +10,9 @@ add_library(rocklab_engine STATIC
   record/crack_writer.cpp
   lab/probes.cpp
   lab/run.cpp
+  lab/equilibrium.cpp
+  lab/lab_walls.cpp
+  lab/specimen.cpp
 )
 target_include_directories(rocklab_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab_engine PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -42,6 +43,12 @@ std::uint64_t state_hash(const Simulation& sim) { // FNV-1a over positions and v
   return h;
 }
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 std::string cpu_model() {
   std::ifstream f("/proc/cpuinfo");
   std::string line;
@@ -61,8 +68,8 @@ int bench_command(const BenchArgs& a) {
     if (!f) throw std::runtime_error("cannot read baseline " + a.baseline);
     f >> baseline;
   }
-  std::printf("%-22s %7s %8s %14s %8s %8s %8s %8s  %s\n", "case", "threads", "steps", "part-steps/s",
-              "search", "contact", "walls", "integr", "identical");
+  std::printf("%-22s %7s %8s %14s %14s %8s %8s %8s %8s %8s  %s\n", "case", "threads", "steps", "part-steps/s",
+              "per-cpu-s", "search", "contact", "bonds", "walls", "integr", "identical");
   bool regression = false;
   for (const auto& name : cases) {
     std::uint64_t ref_hash = 0;
@@ -74,18 +81,22 @@ int bench_command(const BenchArgs& a) {
       sim.run_steps(bc.warmup_steps);
       const StageTimes before = sim.stage_times();
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = process_cpu_seconds();
       sim.run_steps(bc.steps);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = process_cpu_seconds() - c0;
       StageTimes st = sim.stage_times();
-      st.search -= before.search, st.contacts -= before.contacts, st.walls -= before.walls,
-          st.integrate -= before.integrate;
+      st.search -= before.search, st.contacts -= before.contacts, st.bonds -= before.bonds,
+          st.walls -= before.walls, st.integrate -= before.integrate;
       const double pss = double(sim.particles().size()) * double(bc.steps) / wall;
+      // Per core of CPU time actually used: meaningful on a shared, noisy machine.
+      const double pss_cpu = double(sim.particles().size()) * double(bc.steps) / cpu;
       const std::uint64_t h = state_hash(sim);
       if (t == 1) ref_hash = h;
       const bool same = h == ref_hash;
-      std::printf("%-22s %7d %8llu %14.4g %7.1f%% %7.1f%% %7.1f%% %7.1f%%  %s\n", name.c_str(), t,
-                  (unsigned long long)bc.steps, pss, 100 * st.search / wall, 100 * st.contacts / wall,
-                  100 * st.walls / wall, 100 * st.integrate / wall, same ? "yes" : "NO");
+      std::printf("%-22s %7d %8llu %14.4g %14.4g %7.1f%% %7.1f%% %7.1f%% %7.1f%% %7.1f%%  %s\n", name.c_str(), t,
+                  (unsigned long long)bc.steps, pss, pss_cpu, 100 * st.search / wall, 100 * st.contacts / wall,
+                  100 * st.bonds / wall, 100 * st.walls / wall, 100 * st.integrate / wall, same ? "yes" : "NO");
       nlohmann::json r = {{"case", name},
                           {"description", bc.description},
                           {"threads", t},
@@ -93,10 +104,12 @@ int bench_command(const BenchArgs& a) {
                           {"steps", bc.steps},
                           {"wall_seconds", wall},
                           {"particle_steps_per_second", pss},
+                          {"particle_steps_per_cpu_second", pss_cpu},
+                          {"cpu_seconds", cpu},
                           {"touching_contacts", sim.touching_contacts()},
                           {"neighbour_rebuilds", sim.rebuilds()},
                           {"time_step", sim.dt()},
-                          {"stage_seconds", {{"search", st.search}, {"contacts", st.contacts},
+                          {"stage_seconds", {{"search", st.search}, {"contacts", st.contacts}, {"bonds", st.bonds},
                                              {"walls", st.walls}, {"integrate", st.integrate}}},
                           {"state_hash", h},
                           {"identical_to_1_thread", same}};

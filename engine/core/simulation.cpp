@@ -206,8 +206,8 @@ void Simulation::rebuild() {
   next.first = std::move(cand.first);
   next.history.assign(np, ContactHistory{});
   next.force.assign(np, Vec3{});
-  next.torque_i.assign(np, Vec3{});
-  next.torque_j.assign(np, Vec3{});
+  next.n_cross_f.assign(np, Vec3{});
+  next.lever.assign(2 * np, 0.0);
   next.fn.assign(np, 0.0);
   next.touching.assign(np, 0);
   next.bonded.assign(np, 0);
@@ -315,7 +315,7 @@ void Simulation::contact_stage() {
           e_v += -0.5 * dot(h.damp, vrel) * dt;
           h = ContactHistory{};
           C.touching[p] = 0;
-          C.force[p] = C.torque_i[p] = C.torque_j[p] = Vec3{};
+          C.force[p] = C.n_cross_f[p] = Vec3{};
           C.fn[p] = 0;
         }
         continue;
@@ -348,8 +348,9 @@ void Simulation::contact_stage() {
       C.touching[p] = 1;
       C.force[p] = r.force;
       C.fn[p] = r.fn;
-      C.torque_j[p] = cross(k.n * (-lj), r.force);
-      C.torque_i[p] = cross(k.n * li, -r.force);
+      C.n_cross_f[p] = cross(k.n, r.force);
+      C.lever[2 * p] = li;
+      C.lever[2 * p + 1] = lj;
       e_s += r.e_strain;
       e_v += r.de_visc;
       e_f += r.de_fric;
@@ -382,14 +383,10 @@ void Simulation::contact_stage() {
   for (std::size_t a = 0; a < n; ++a) {
     Vec3 f{}, t{};
     for (std::uint32_t s = adj_first_[a]; s < adj_first_[a + 1]; ++s) {
-      const std::uint32_t e = adj_[s], p = e >> 1;
-      if (e & 1) {
-        f += C.force[p];
-        t += C.torque_j[p];
-      } else {
-        f -= C.force[p];
-        t += C.torque_i[p];
-      }
+      const std::uint32_t e = adj_[s], p = e >> 1, side = e & 1;
+      const double sign = side ? 1.0 : -1.0; // force on j, its opposite on i
+      f += C.force[p] * sign;
+      t -= C.n_cross_f[p] * C.lever[2 * p + side];
     }
     P.force[a] = f;
     P.torque[a] = t;
@@ -483,7 +480,7 @@ void Simulation::integrate_stage() {
   const bool two_d = scene_.options.dim == 2;
   const bool first = !started_;
   const std::size_t nb = blocks_of(n);
-  constexpr int kF = 6; // ke_t, ke_r, potential, local, max disp^2, first bad particle (+1)
+  constexpr int kF = 3; // local-damping dissipation, max disp^2, sum of the new state (NaN probe)
   std::vector<double> buf(kF * nb, 0.0);
 
   // Local non-viscous damping (PFC): F_d = -alpha |F| sign(v), per component, against the
@@ -498,61 +495,56 @@ void Simulation::integrate_stage() {
   for (std::size_t b = 0; b < nb; ++b) {
     double* out = &buf[kF * b];
     const std::size_t end = std::min(n, (b + 1) * kBlock);
+    double probe = 0;
     for (std::size_t i = b * kBlock; i < end; ++i) {
-      const double m = P.mass[i];
       Vec3 f = P.force[i];
       Vec3 t = P.torque[i];
       if (two_d) f.z = 0, t.x = 0, t.y = 0;
-      Vec3 v_old = P.vel[i], w_old = P.omega[i];
-      out[2] -= m * dot(g, P.pos[i]);
       if (!(P.flags[i] & kFixedTranslation)) {
+        const double m = P.mass[i];
+        Vec3 v_old = P.vel[i];
         Vec3 ft = f + g * m;
         if (alpha > 0) ft += damp(ft, v_old);
         const Vec3 a = ft * P.inv_mass[i];
         if (first) v_old -= a * (0.5 * dt); // initial v(0) -> v(-dt/2)
         const Vec3 v_new = v_old + a * dt;
         acc_prev_[i] = a;
-        if (alpha > 0) out[3] -= dot(damp(f + g * m, P.vel[i]), (v_old + v_new) * 0.5) * dt;
+        if (alpha > 0) out[0] -= dot(damp(f + g * m, P.vel[i]), (v_old + v_new) * 0.5) * dt;
         P.vel[i] = v_new;
       }
       if (!(P.flags[i] & kFixedRotation)) {
+        Vec3 w_old = P.omega[i];
         Vec3 tt = t;
         if (alpha > 0) tt += damp(t, w_old);
         const Vec3 aw = tt * P.inv_inertia[i];
         if (first) w_old -= aw * (0.5 * dt);
         const Vec3 w_new = w_old + aw * dt;
         alpha_prev_[i] = aw;
-        if (alpha > 0) out[3] -= dot(damp(t, P.omega[i]), (w_old + w_new) * 0.5) * dt;
+        if (alpha > 0) out[0] -= dot(damp(t, P.omega[i]), (w_old + w_new) * 0.5) * dt;
         P.omega[i] = w_new;
       }
-      // Synchronised velocities at this step's time, for the kinetic energy (Eq. 6).
-      const Vec3 vb = (v_old + P.vel[i]) * 0.5, wb = (w_old + P.omega[i]) * 0.5;
-      out[0] += 0.5 * m * norm2(vb);
-      out[1] += 0.5 * P.inertia[i] * norm2(wb);
       P.pos[i] += P.vel[i] * dt;
       if (two_d) P.pos[i].z = 0;
-      out[4] = std::max(out[4], norm2(P.pos[i] - pos_at_build_[i]));
-      if (out[5] == 0 && !(finite(P.pos[i]) && finite(P.vel[i]) && finite(P.omega[i]))) out[5] = double(i) + 1;
+      out[1] = std::max(out[1], norm2(P.pos[i] - pos_at_build_[i]));
+      // NaN and Inf propagate through a sum: one test per block, the culprit searched only then.
+      probe += P.pos[i].x + P.pos[i].y + P.pos[i].z + P.omega[i].x + P.omega[i].y + P.omega[i].z;
     }
+    out[2] = probe;
   }
-  Ledger& L = acc_;
-  L.kinetic_translation = L.kinetic_rotation = L.potential = 0;
   double disp2 = 0;
   for (std::size_t b = 0; b < nb; ++b) {
-    L.kinetic_translation += buf[kF * b];
-    L.kinetic_rotation += buf[kF * b + 1];
-    L.potential += buf[kF * b + 2];
-    L.dissipated_local += buf[kF * b + 3];
-    disp2 = std::max(disp2, buf[kF * b + 4]);
-    if (buf[kF * b + 5] > 0) {
-      const std::size_t i = std::size_t(buf[kF * b + 5] - 1);
+    acc_.dissipated_local += buf[kF * b];
+    disp2 = std::max(disp2, buf[kF * b + 1]);
+    if (!std::isfinite(buf[kF * b + 2])) {
+      std::size_t i = b * kBlock;
+      while (i + 1 < std::min(n, (b + 1) * kBlock) && finite(P.pos[i]) && finite(P.omega[i])) ++i;
       throw InstabilityError("non-finite state (NaN/Inf) of particle " + std::to_string(P.id[i]) + " at step " +
                              std::to_string(step_) + " (t = " + fmt_g(time_) + " s): time step " + fmt_g(dt_) +
                              " s, current critical step " + fmt_g(dt_critical_now_) +
                              " s; forces on it " + fmt_g(norm(P.force[i])) + " N");
     }
   }
-  L.strain = strain_now_;
+  acc_.strain = strain_now_;
   started_ = true;
   max_disp2_ = disp2;
 }
@@ -595,21 +587,54 @@ void Simulation::step() {
   ++step_;
 }
 
+// Leapfrog keeps v(t + dt/2) after a step; the state at the last force evaluation t is
+// v(t) = v(t + dt/2) - a(t) dt/2 and x(t) = x(t + dt) - v(t + dt/2) dt, exactly.
 Vec3 Simulation::velocity(std::size_t i) const {
-  // v(t_n) from v(t_n - dt/2) ... the stored one is v(t_n + dt/2) after the step; half a kick back.
   const auto& P = scene_.particles;
-  if (P.flags[i] & kFixedTranslation) return P.vel[i];
-  Vec3 f = P.force[i] + scene_.options.gravity * P.mass[i];
-  return P.vel[i] - f * (0.5 * dt_ * P.inv_mass[i]);
+  return started_ ? P.vel[i] - acc_prev_[i] * (0.5 * dt_) : P.vel[i];
 }
 
 Vec3 Simulation::angular_velocity(std::size_t i) const {
   const auto& P = scene_.particles;
-  if (P.flags[i] & kFixedRotation) return P.omega[i];
-  return P.omega[i] - P.torque[i] * (0.5 * dt_ * P.inv_inertia[i]);
+  return started_ ? P.omega[i] - alpha_prev_[i] * (0.5 * dt_) : P.omega[i];
 }
 
-Ledger Simulation::ledger() const { return acc_; }
+Ledger Simulation::ledger() const {
+  // Kinetic (Eq. 6) and gravity terms are evaluated here, on demand, so that steps nobody
+  // records do not pay for them; the cumulative terms come from the stages.
+  Ledger L = acc_;
+  const auto& P = scene_.particles;
+  const std::size_t n = P.size(), nb = blocks_of(n);
+  const Vec3 g = scene_.options.gravity;
+  const double back = started_ ? dt_ : 0.0;
+  std::vector<double> buf(3 * nb, 0.0);
+#pragma omp parallel for schedule(static) if (nb > 4)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double kt = 0, kr = 0, pot = 0;
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+      const Vec3 v = velocity(i), w = angular_velocity(i);
+      kt += 0.5 * P.mass[i] * norm2(v);
+      kr += 0.5 * P.inertia[i] * norm2(w);
+      pot -= P.mass[i] * dot(g, P.pos[i] - P.vel[i] * back);
+    }
+    buf[3 * b] = kt, buf[3 * b + 1] = kr, buf[3 * b + 2] = pot;
+  }
+  L.kinetic_translation = L.kinetic_rotation = L.potential = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    L.kinetic_translation += buf[3 * b];
+    L.kinetic_rotation += buf[3 * b + 1];
+    L.potential += buf[3 * b + 2];
+  }
+  return L;
+}
+
+std::size_t Simulation::touching_contacts() const {
+  std::size_t c = 0;
+  for (auto t : contacts_.touching) c += t;
+  for (const auto& w : wall_contacts_)
+    for (auto t : w.touching) c += t;
+  return c;
+}
 
 void Simulation::index_bonds() {
   const BondList& B = scene_.bonds;
@@ -766,14 +791,6 @@ void Simulation::bond_stage() {
 std::size_t BondList::intact_count() const {
   std::size_t c = 0;
   for (auto v : intact) c += v;
-  return c;
-}
-
-std::size_t Simulation::touching_contacts() const {
-  std::size_t c = 0;
-  for (auto t : contacts_.touching) c += t;
-  for (const auto& w : wall_contacts_)
-    for (auto t : w.touching) c += t;
   return c;
 }
 

@@ -19,7 +19,10 @@ struct ContactList {
   std::vector<std::uint32_t> i, j;
   std::vector<ContactHistory> history;
   std::vector<Vec3> force;              // on j (i receives -force), N
-  std::vector<Vec3> torque_i, torque_j; // N m
+  // Torques: both are lever x force along the same normal, so one vector n x F and the two lever
+  // arms suffice: torque on i = -lever[2p] (n x F), on j = -lever[2p+1] (n x F).
+  std::vector<Vec3> n_cross_f;          // N
+  std::vector<double> lever;            // m, two per pair
   std::vector<double> fn;               // elastic normal force, compression positive
   std::vector<std::uint8_t> touching;
   std::vector<std::uint8_t> bonded;     // the pair has a bond: the bond model acts, not this list

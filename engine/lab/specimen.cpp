@@ -1,0 +1,361 @@
+#include "lab/specimen.hpp"
+
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+#include "lab/equilibrium.hpp"
+#include "lab/lab_walls.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+namespace rl {
+
+SizeGrades thesis_fig2_grades(double scale) {
+  SizeGrades g;
+  for (int k = 0; k < 10; ++k) {
+    g.radius.push_back(scale * (3.5e-3 + k * (13.6e-3 - 3.5e-3) / 9));
+    g.fraction.push_back(0.1);
+  }
+  return g;
+}
+
+double Specimen::volume() const {
+  return shape == SpecimenShape::Cylinder ? std::numbers::pi * radius * radius * height()
+                                          : 4 * half_x * half_y * height();
+}
+
+double Specimen::mean_radius() const {
+  double s = 0;
+  for (double x : r) s += x;
+  return r.empty() ? 0 : s / double(r.size());
+}
+
+double specimen_porosity(const Specimen& s) {
+  double vs = 0;
+  for (double x : s.r) vs += 4.0 / 3.0 * std::numbers::pi * x * x * x;
+  const double v = s.volume();
+  return v > 0 ? 1 - vs / v : 0;
+}
+
+namespace {
+
+// Radii drawn from the grades by number fraction, largest first (for the random insertion).
+std::vector<double> draw_radii(const SpecimenSpec& spec, std::mt19937_64& rng) {
+  const SizeGrades& g = spec.grades;
+  if (g.radius.empty() || g.radius.size() != g.fraction.size())
+    throw SceneError("specimen: size grades need as many fractions as radii (got " +
+                     std::to_string(g.radius.size()) + " radii, " +
+                     std::to_string(g.fraction.size()) + " fractions)");
+  for (std::size_t k = 0; k < g.radius.size(); ++k)
+    if (!(g.radius[k] > 0) || !(g.fraction[k] >= 0))
+      throw SceneError("specimen: grade " + std::to_string(k) +
+                       " needs a positive radius and a non-negative fraction");
+  std::discrete_distribution<std::size_t> pick(g.fraction.begin(), g.fraction.end());
+  std::vector<double> r(spec.count);
+  for (auto& x : r) x = g.radius[pick(rng)];
+  std::sort(r.begin(), r.end(), std::greater<>());
+  return r;
+}
+
+// Random non-overlapping insertion into the initial (loose) container, on a hash grid.
+void scatter(Specimen& s, const std::vector<double>& r, std::mt19937_64& rng) {
+  const double rmax = r.front(), cell = 2 * rmax;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+  auto key = [cell](const Vec3& x, int dx, int dy, int dz) {
+    const std::int64_t i = std::int64_t(std::floor(x.x / cell)) + dx;
+    const std::int64_t j = std::int64_t(std::floor(x.y / cell)) + dy;
+    const std::int64_t k = std::int64_t(std::floor(x.z / cell)) + dz;
+    return (i & 0x1FFFFF) | (j & 0x1FFFFF) << 21 | (k & 0x1FFFFF) << 42;
+  };
+  std::uniform_real_distribution<double> u(-1, 1), uz(0, 1);
+  s.pos.clear();
+  s.r.clear();
+  for (double ri : r) {
+    bool placed = false;
+    for (int attempt = 0; attempt < 20000 && !placed; ++attempt) {
+      Vec3 x;
+      if (s.shape == SpecimenShape::Cylinder) {
+        const double a = s.radius - ri;
+        double px, py;
+        do px = u(rng), py = u(rng);
+        while (px * px + py * py > 1);
+        x = {s.centre.x + a * px, s.centre.y + a * py, 0};
+      } else {
+        x = {s.centre.x + (s.half_x - ri) * u(rng), s.centre.y + (s.half_y - ri) * u(rng), 0};
+      }
+      x.z = s.z_min + ri + (s.height() - 2 * ri) * uz(rng);
+      bool free = true;
+      for (int dx = -1; dx <= 1 && free; ++dx)
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dz = -1; dz <= 1 && free; ++dz) {
+            auto it = grid.find(key(x, dx, dy, dz));
+            if (it == grid.end()) continue;
+            for (auto q : it->second) {
+              const double d = ri + s.r[q];
+              if (norm2(s.pos[q] - x) < d * d) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (!free) continue;
+      grid[key(x, 0, 0, 0)].push_back(std::uint32_t(s.pos.size()));
+      s.pos.push_back(x);
+      s.r.push_back(ri);
+      placed = true;
+    }
+    if (!placed)
+      throw SceneError("specimen: could not place sphere " + std::to_string(s.pos.size()) +
+                       " in the initial cloud; lower initial_solid_fraction");
+  }
+}
+
+bool stresses_at_target(const std::vector<Wall>& walls, double target, double tol) {
+  for (const auto& w : walls)
+    if (std::abs(w.stress() - target) > tol * target) return false;
+  return true;
+}
+
+} // namespace
+
+Specimen make_specimen(const SpecimenSpec& spec) {
+  if (spec.count < 2) throw SceneError("specimen: count must be at least 2");
+  if (!(spec.aspect > 0) || !(spec.depth_ratio > 0))
+    throw SceneError("specimen: aspect and depth_ratio must be > 0");
+  if (!(spec.initial_solid_fraction > 0 && spec.initial_solid_fraction < 0.4))
+    throw SceneError("specimen: initial_solid_fraction must be in (0, 0.4)");
+  if (!(spec.locked_stress > 0)) throw SceneError("specimen: locked_stress must be > 0");
+  if (!(spec.kn > 0) || !(spec.ks >= 0)) throw SceneError("specimen: kn must be > 0, ks >= 0");
+  std::mt19937_64 rng(spec.seed);
+  const std::vector<double> radii = draw_radii(spec, rng);
+  double vs = 0, rsum = 0;
+  for (double x : radii) vs += 4.0 / 3.0 * std::numbers::pi * x * x * x, rsum += x;
+  const double rmean = rsum / double(radii.size());
+
+  // The loose container: the same shape, volume = solids / initial solid fraction.
+  Specimen s;
+  s.shape = spec.shape;
+  s.seed = spec.seed;
+  s.density = spec.density;
+  s.locked_stress = spec.locked_stress;
+  s.grades = spec.grades;
+  const double V0 = vs / spec.initial_solid_fraction;
+  if (s.shape == SpecimenShape::Cylinder) {
+    const double D = std::cbrt(4 * V0 / (std::numbers::pi * spec.aspect));
+    s.radius = 0.5 * D;
+    s.z_min = 0;
+    s.z_max = spec.aspect * D;
+  } else {
+    const double W = std::cbrt(V0 / (spec.aspect * spec.depth_ratio));
+    s.half_x = 0.5 * W;
+    s.half_y = 0.5 * W * spec.depth_ratio;
+    s.z_min = 0;
+    s.z_max = spec.aspect * W;
+  }
+  s.centre = {0, 0, 0.5 * s.z_max};
+  scatter(s, radii, rng);
+
+  // Isotropic compaction: frictionless grains, every wall servoed to the locked-in stress.
+  Scene scene;
+  Material m;
+  m.name = "grain";
+  m.density = spec.density;
+  m.kn = spec.kn;
+  m.ks = spec.ks;
+  m.friction = 0;
+  scene.materials.push_back(m);
+  scene.options.gravity = {};
+  scene.options.local_damping = 0.7;
+  for (std::size_t i = 0; i < s.size(); ++i) scene.particles.add(s.pos[i], s.r[i], spec.density, 0, 3);
+  ContactParams wc;
+  wc.kn = spec.kn;
+  wc.ks = spec.ks;
+  wc.mu = 0;
+  scene.walls = specimen_walls(s, wc);
+  Simulation sim(std::move(scene));
+  const double vmax = 5e-4 * radii.back() / sim.dt(); // half a per mille of r_min per step
+  for (auto& w : sim.walls()) {
+    w.servo.enabled = true;
+    w.servo.target_stress = spec.locked_stress;
+    w.servo.max_velocity = vmax;
+  }
+  bool done = false;
+  std::uint64_t step = 0;
+  while (!done && step < spec.max_steps) {
+    refresh_stress_areas(sim.walls(), s.shape);
+    sim.step();
+    ++step;
+    if (step % 200 == 0 && step >= 2000)
+      done = stresses_at_target(sim.walls(), spec.locked_stress, spec.stress_tolerance) &&
+             unbalanced_force_ratio(sim) < spec.unbalanced_tolerance;
+  }
+  s.packing_steps = step;
+  s.unbalanced = unbalanced_force_ratio(sim);
+  if (!done)
+    throw SceneError("specimen: compaction did not reach " + std::to_string(spec.locked_stress) +
+                     " Pa at equilibrium within " + std::to_string(spec.max_steps) +
+                     " steps (unbalanced ratio " + std::to_string(s.unbalanced) +
+                     "); raise max_steps");
+
+  const LabBox box = measure_box(sim.walls(), s.shape);
+  s.radius = box.radius;
+  s.half_x = box.half_x;
+  s.half_y = box.half_y;
+  s.z_min = box.z_min;
+  s.z_max = box.z_max;
+  const Particles& P = sim.particles();
+  s.pos = P.pos;
+  // Pairs to bond: surfaces closer than the gap tolerance (Verlet candidates cover it).
+  s.gap_tolerance = std::min(spec.gap_ratio * rmean, 0.9 * sim.skin());
+  const ContactList& C = sim.contacts();
+  for (std::size_t p = 0; p < C.size(); ++p) {
+    const auto i = C.i[p], j = C.j[p];
+    const double gap = norm(P.pos[j] - P.pos[i]) - P.radius[i] - P.radius[j];
+    if (gap < s.gap_tolerance) {
+      s.bond_i.push_back(std::min(i, j));
+      s.bond_j.push_back(std::max(i, j));
+    }
+  }
+  s.porosity = specimen_porosity(s);
+  return s;
+}
+
+// ---- files ----
+
+void save_specimen(const Specimen& s, const std::string& stem) {
+  nlohmann::json j;
+  j["format"] = "rocklab-specimen-1";
+  j["shape"] = s.shape == SpecimenShape::Cylinder ? "cylinder" : "cuboid";
+  j["centre"] = {s.centre.x, s.centre.y, s.centre.z};
+  j["radius"] = s.radius;
+  j["half_x"] = s.half_x;
+  j["half_y"] = s.half_y;
+  j["z_min"] = s.z_min;
+  j["z_max"] = s.z_max;
+  j["spheres"] = s.size();
+  j["bonds"] = s.bond_i.size();
+  j["seed"] = s.seed;
+  j["density"] = s.density;
+  j["locked_stress"] = s.locked_stress;
+  j["gap_tolerance"] = s.gap_tolerance;
+  j["porosity"] = s.porosity;
+  j["coordination"] = s.coordination();
+  j["unbalanced"] = s.unbalanced;
+  j["packing_steps"] = s.packing_steps;
+  j["grades"] = {{"radius", s.grades.radius}, {"fraction", s.grades.fraction}};
+  std::ofstream(stem + ".json") << j.dump(2) << "\n";
+  {
+    std::ofstream f(stem + ".particles.csv");
+    f << "x,y,z,r\n";
+    f.precision(17);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      f << s.pos[i].x << ',' << s.pos[i].y << ',' << s.pos[i].z << ',' << s.r[i] << '\n';
+    if (!f) throw SceneError(stem + ".particles.csv: cannot write");
+  }
+  std::ofstream f(stem + ".bonds.csv");
+  f << "i,j\n";
+  for (std::size_t b = 0; b < s.bond_i.size(); ++b) f << s.bond_i[b] << ',' << s.bond_j[b] << '\n';
+  if (!f) throw SceneError(stem + ".bonds.csv: cannot write");
+}
+
+namespace {
+std::vector<std::vector<double>> read_csv(const std::string& path, std::size_t columns,
+                                          const std::string& header) {
+  std::ifstream f(path);
+  if (!f) throw SceneError(path + ": cannot open");
+  std::string line;
+  std::getline(f, line);
+  if (line != header) throw SceneError(path + ":1: expected the header '" + header + "'");
+  std::vector<std::vector<double>> rows;
+  for (std::size_t no = 2; std::getline(f, line); ++no) {
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) {
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(cell, &used);
+      } catch (...) {
+        used = 0;
+      }
+      if (used == 0 || !std::isfinite(v))
+        throw SceneError(path + ":" + std::to_string(no) + ": expected a number, got '" + cell + "'");
+      row.push_back(v);
+    }
+    if (row.size() != columns)
+      throw SceneError(path + ":" + std::to_string(no) + ": expected " + std::to_string(columns) +
+                       " values, got " + std::to_string(row.size()));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+} // namespace
+
+Specimen load_specimen(const std::string& stem) {
+  const std::string jp = stem + ".json";
+  std::ifstream in(jp);
+  if (!in) throw SceneError(jp + ": cannot open");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw SceneError(jp + ": not valid JSON (" + e.what() + ")");
+  }
+  Specimen s;
+  try {
+    if (j.at("format") != "rocklab-specimen-1")
+      throw SceneError(jp + ": format must be 'rocklab-specimen-1'");
+    const std::string shape = j.at("shape");
+    if (shape != "cylinder" && shape != "cuboid")
+      throw SceneError(jp + ": shape must be 'cylinder' or 'cuboid', got '" + shape + "'");
+    s.shape = shape == "cylinder" ? SpecimenShape::Cylinder : SpecimenShape::Cuboid;
+    const auto c = j.at("centre");
+    s.centre = {c.at(0), c.at(1), c.at(2)};
+    s.radius = j.at("radius");
+    s.half_x = j.at("half_x");
+    s.half_y = j.at("half_y");
+    s.z_min = j.at("z_min");
+    s.z_max = j.at("z_max");
+    s.seed = j.at("seed");
+    s.density = j.at("density");
+    s.locked_stress = j.at("locked_stress");
+    s.gap_tolerance = j.at("gap_tolerance");
+    s.unbalanced = j.value("unbalanced", 0.0);
+    s.packing_steps = j.value("packing_steps", std::uint64_t(0));
+    s.grades.radius = j.at("grades").at("radius").get<std::vector<double>>();
+    s.grades.fraction = j.at("grades").at("fraction").get<std::vector<double>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw SceneError(jp + ": missing or mistyped field (" + e.what() + ")");
+  }
+  for (const auto& row : read_csv(stem + ".particles.csv", 4, "x,y,z,r")) {
+    if (!(row[3] > 0)) throw SceneError(stem + ".particles.csv: a radius is not positive");
+    s.pos.push_back({row[0], row[1], row[2]});
+    s.r.push_back(row[3]);
+  }
+  std::size_t no = 2;
+  for (const auto& row : read_csv(stem + ".bonds.csv", 2, "i,j")) {
+    const double n = double(s.size());
+    if (!(row[0] >= 0 && row[0] < n && row[1] >= 0 && row[1] < n && row[0] != row[1]))
+      throw SceneError(stem + ".bonds.csv:" + std::to_string(no) +
+                       ": expected two different particle indices below " + std::to_string(s.size()));
+    s.bond_i.push_back(std::uint32_t(std::min(row[0], row[1])));
+    s.bond_j.push_back(std::uint32_t(std::max(row[0], row[1])));
+    ++no;
+  }
+  if (j.value("spheres", s.size()) != s.size())
+    throw SceneError(jp + ": says " + std::to_string(j.value("spheres", 0)) + " spheres, the CSV has " +
+                     std::to_string(s.size()));
+  s.porosity = specimen_porosity(s);
+  return s;
+}
+
+} // namespace rl

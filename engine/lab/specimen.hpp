@@ -1,0 +1,85 @@
+// Bonded-particle specimens for the rock lab (ch. I Sect. 4.2): a reproducible, seeded packing
+// of polydisperse spheres in a cylinder (or a cuboid), compacted isotropically by servo walls
+// with frictionless grains to a low locked-in stress, and the list of pairs to bond (surfaces
+// closer than a gap tolerance). The specimen is model-free: the lab decides which bond model
+// and parameters the pairs get, so one packing serves many tests.
+//
+// Files (documented in docs/TRIAXIAL.md): <stem>.json (geometry, seed, grades, porosity, counts),
+// <stem>.particles.csv (x,y,z,r per sphere, SI) and <stem>.bonds.csv (i,j particle indices).
+#pragma once
+
+#include "core/vec3.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rl {
+
+enum class SpecimenShape { Cylinder, Cuboid };
+
+// Size grades: radius (m) and number fraction of each grade (normalised on use).
+struct SizeGrades {
+  std::vector<double> radius, fraction;
+};
+
+// Ten grades between 3.5 mm and 13.6 mm radius (thesis Fig. 2, used for Table 1). The figure's
+// fractions are not in the text: we take equally spaced radii in equal numbers (number-mean
+// radius 8.55 mm: D/R = 43 for the 370 mm sample, where the thesis says "about 50").
+// `scale` multiplies all radii.
+SizeGrades thesis_fig2_grades(double scale = 1.0);
+
+struct SpecimenSpec {
+  SpecimenShape shape = SpecimenShape::Cylinder;
+  std::size_t count = 2000; // spheres
+  double aspect = 2.0;      // height / diameter (cuboid: height / width)
+  double depth_ratio = 1.0; // cuboid: depth / width
+  SizeGrades grades = thesis_fig2_grades();
+  std::uint64_t seed = 1;
+  double density = 2650;                 // kg/m^3
+  double kn = 1.516e9, ks = 1.516e9;     // N/m, grain contacts during packing (Table 1)
+  double locked_stress = 1e5;            // Pa, isotropic servo target of the compaction
+  double initial_solid_fraction = 0.25;  // of the random cloud the walls start from
+  double expected_solid_fraction = 0.60; // sets the container size of the cloud
+  double gap_ratio = 0.02;               // bond pairs closer than gap_ratio x mean radius
+  double stress_tolerance = 0.02;        // compaction done when each wall is this close...
+  double unbalanced_tolerance = 5e-3;    // ... and the unbalanced-force ratio is below this
+  std::uint64_t max_steps = 200000;
+};
+
+struct Specimen {
+  SpecimenShape shape = SpecimenShape::Cylinder;
+  // Boundary at the end of compaction: the axis is z through `centre`; cylinder `radius`;
+  // cuboid half widths; platens at z_min, z_max.
+  Vec3 centre;
+  double radius = 0, half_x = 0, half_y = 0, z_min = 0, z_max = 0;
+  std::vector<Vec3> pos;
+  std::vector<double> r;
+  std::vector<std::uint32_t> bond_i, bond_j; // pairs to bond, i < j
+  // Provenance and measures.
+  std::uint64_t seed = 0;
+  double density = 2650, locked_stress = 0, gap_tolerance = 0;
+  double porosity = 0;                  // 1 - sphere volume / boundary volume
+  double unbalanced = 0;                // at the end of compaction
+  std::uint64_t packing_steps = 0;
+  SizeGrades grades;
+
+  std::size_t size() const { return pos.size(); }
+  double height() const { return z_max - z_min; }
+  double width() const { return shape == SpecimenShape::Cylinder ? 2 * radius : 2 * half_x; }
+  double volume() const;
+  double mean_radius() const;
+  double coordination() const { return size() ? 2.0 * double(bond_i.size()) / double(size()) : 0; }
+};
+
+// Generates, compacts and bonds (throws SceneError on a spec it cannot satisfy).
+Specimen make_specimen(const SpecimenSpec& spec);
+
+// Porosity of spheres inside the specimen's boundary.
+double specimen_porosity(const Specimen& s);
+
+void save_specimen(const Specimen& s, const std::string& stem);
+// Reads <stem>.json and its two CSV files; errors name the file and line.
+Specimen load_specimen(const std::string& stem);
+
+} // namespace rl
