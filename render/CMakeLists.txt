@@ -4,7 +4,7 @@ set(ROCKLAB_HAVE_RENDER OFF PARENT_SCOPE)
 find_package(VTK 9 QUIET COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersSources FiltersGeneral
   IOXML IOImage RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
-  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
+  ChartsCore ViewsContext2D InteractionStyle RenderingContext2D RenderingContextOpenGL2)
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)

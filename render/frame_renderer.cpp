@@ -245,7 +245,7 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     const Viewport v_main{0.0, 0.0, with_section ? kPanelLeft / 2 : kPanelLeft, kTitleBottom};
     vtkRenderer* ren = add_renderer(win, v_main);
     const ViewMapping m = fit_view(ren, v_main, W, H, view_bounds, main_cam);
-    info.spheres_drawn += add_spheres(ren, spheres, m);
+    info.spheres_drawn += add_spheres(ren, spheres, m, {1.0, o.cull});
     if (o.walls && !two_d) add_walls(ren, I.summary.walls, bounds);
     if (with_section) {
       add_caption(ren, "whole specimen", H);
@@ -255,7 +255,8 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
       const CameraPreset cut_cam =
           main_cam == CameraPreset::Front ? CameraPreset::Side : CameraPreset::Front;
       const ViewMapping mc = fit_view(cut_ren, v_cut, W, H, bounds, cut_cam);
-      info.spheres_drawn += add_spheres(cut_ren, cut_behind(spheres, mc.focal, mc.basis.dir), mc);
+      info.spheres_drawn +=
+          add_spheres(cut_ren, cut_behind(spheres, mc.focal, mc.basis.dir), mc, {1.0, o.cull});
       add_caption(cut_ren,
                   cut_cam == CameraPreset::Front ? "central section (x–z plane)"
                                                  : "central section (y–z plane)",
@@ -273,13 +274,13 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     colour_all(spheres, palette::specimen);
     CrackCounts k;
     if (two_d) {
-      info.spheres_drawn += add_spheres(ren, spheres, m);
+      info.spheres_drawn += add_spheres(ren, spheres, m, {1.0, o.cull});
       const int before = actor_count(ren);
       k = add_cracks(ren, I.cracks, info.time, true, o.crack_scale);
-      lift_new_actors(ren, before, m.basis, 1.05 * max_r);
+      lift_new_actors(ren, before, m.basis, 2.5 * max_r);
     } else {
       k = add_cracks(ren, I.cracks, info.time, false, o.crack_scale);
-      if (o.ghost) info.spheres_drawn += add_spheres(ren, spheres, m, {0.12, true});
+      if (o.ghost) info.spheres_drawn += add_spheres(ren, spheres, m, {0.12, o.cull});
       if (o.walls) add_walls(ren, I.summary.walls, bounds);
     }
     add_legend(panel,
@@ -301,13 +302,13 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     vtkRenderer* ren = add_renderer(win, v_main);
     const ViewMapping m = fit_view(ren, v_main, W, H, view_bounds, main_cam);
     colour_all(spheres, palette::specimen);
-    info.spheres_drawn += add_spheres(ren, spheres, m);
+    info.spheres_drawn += add_spheres(ren, spheres, m, {1.0, o.cull});
     int before = actor_count(ren);
     add_fluid(ren, fluid, lut, I.summary.borehole);
-    lift_new_actors(ren, before, m.basis, 1.02 * max_r);
+    lift_new_actors(ren, before, m.basis, 2.2 * max_r);
     before = actor_count(ren);
     add_cracks(ren, I.cracks, info.time, two_d, o.crack_scale);
-    lift_new_actors(ren, before, m.basis, 1.04 * max_r);
+    lift_new_actors(ren, before, m.basis, 2.6 * max_r);
     const double mag = std::max(std::abs(info.range.first), std::abs(info.range.second));
     add_colour_bar(panel, lut, "p", display_unit("Pa", mag), H);
     what = "fluid pressure";
@@ -323,13 +324,13 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     colour_all(spheres, palette::specimen);
     ForceChainStats st;
     if (two_d) {
-      info.spheres_drawn += add_spheres(ren, spheres, m);
+      info.spheres_drawn += add_spheres(ren, spheres, m, {1.0, o.cull});
       const int before = actor_count(ren);
       st = add_force_chains(ren, contacts, info.range.second);
-      lift_new_actors(ren, before, m.basis, 1.05 * max_r);
+      lift_new_actors(ren, before, m.basis, 2.5 * max_r);
     } else {
       st = add_force_chains(ren, contacts, info.range.second);
-      if (o.ghost) info.spheres_drawn += add_spheres(ren, spheres, m, {0.10, true});
+      if (o.ghost) info.spheres_drawn += add_spheres(ren, spheres, m, {0.10, o.cull});
       if (o.walls) add_walls(ren, I.summary.walls, bounds);
     }
     const DisplayUnit u = display_unit("N", info.range.second);

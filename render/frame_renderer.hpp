@@ -34,6 +34,7 @@ struct FrameOptions {
   bool section = true;  // displacement (3D): central section cut-away beside the whole specimen
   bool ghost = true;    // cracks/forces (3D): faded outer shell of the intact specimen
   bool walls = true;
+  bool cull = true;  // CPU occlusion culling of hidden spheres (off only to check it changes nothing)
   double crack_scale = 1.0;   // crack disc radius = bond radius × crack_scale
   std::string reference_vtu;  // displacement relative to this snapshot (matched by particle id)
   std::string run_dir;        // summary.json, cracks.csv, history.csv; "" = the snapshot's run

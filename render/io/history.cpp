@@ -22,6 +22,8 @@ std::vector<int> History::columns_containing(const std::string& needle) const {
   for (std::size_t i = 0; i < table.header.size(); ++i) {
     const std::string h = lower(table.header[i]);
     if (h == "step" || h == "time") continue;
+    // "strain_energy" is an energy, not a strain: energies only match when asked for.
+    if (n != "energy" && h.find("energy") != std::string::npos) continue;
     if (h.find(n) != std::string::npos) out.push_back(static_cast<int>(i));
   }
   return out;

@@ -13,7 +13,8 @@ struct History {
   CsvTable table;
   std::vector<double> time;  // the `time` column
 
-  // First column whose name contains `needle` (case-insensitive), skipping `step` and `time`.
+  // First column whose name contains `needle` (case-insensitive), skipping `step`, `time` and,
+  // unless the needle is "energy", energy columns (strain_energy is not a strain).
   int column_containing(const std::string& needle) const;
   // All such columns.
   std::vector<int> columns_containing(const std::string& needle) const;

@@ -18,6 +18,7 @@
 #include <vtkTextProperty.h>
 
 #include "render/io/history.hpp"
+#include "render/scene/overlay.hpp"
 
 namespace rl::render {
 
@@ -40,13 +41,17 @@ void plot_png(RenderContext& ctx, const PlotSpec& spec, const std::string& png) 
   const int fs = std::max(12, ctx.height() / 36);
   chart->GetTitleProperties()->SetFontSize(fs + 4);
   chart->GetTitleProperties()->SetBold(true);
+  apply_font(chart->GetTitleProperties(), true);
   chart->SetShowLegend(spec.series.size() > 1);
   chart->GetLegend()->SetLabelSize(fs);
+  apply_font(chart->GetLegend()->GetLabelProperties(), false);
   chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::LEFT);
   chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
   for (int a : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
     auto* axis = chart->GetAxis(a);
     axis->SetTitle(a == vtkAxis::BOTTOM ? spec.x_label : spec.y_label);
+    apply_font(axis->GetTitleProperties(), false);
+    apply_font(axis->GetLabelProperties(), false);
     axis->GetTitleProperties()->SetFontSize(fs + 2);
     axis->GetLabelProperties()->SetFontSize(fs);
     axis->GetGridPen()->SetColor(220, 220, 220);

@@ -1,6 +1,7 @@
 #include "render/scene/overlay.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <vtkActor2D.h>
 #include <vtkCoordinate.h>
 #include <vtkLookupTable.h>
@@ -17,8 +18,25 @@ int font_px(int window_height, double fraction) {
   return std::max(10, static_cast<int>(window_height * fraction));
 }
 
+}  // namespace
+
+void apply_font(vtkTextProperty* t, bool bold) {
+  // VTK's built-in Arial has no Greek (ε, σ) or µ; DejaVu Sans (fonts-dejavu-core) has.
+  static const char* regular = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  static const char* heavy = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf";
+  const char* file = bold ? heavy : regular;
+  if (std::filesystem::exists(file)) {
+    t->SetFontFamily(VTK_FONT_FILE);
+    t->SetFontFile(file);
+  } else {
+    t->SetFontFamilyToArial();
+  }
+}
+
+namespace {
+
 void style(vtkTextProperty* t, int size, const Rgb& c, bool bold) {
-  t->SetFontFamilyToArial();
+  apply_font(t, bold);
   t->SetFontSize(size);
   t->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
   t->SetBold(bold);

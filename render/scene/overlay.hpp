@@ -9,8 +9,12 @@
 
 class vtkRenderer;
 class vtkLookupTable;
+class vtkTextProperty;
 
 namespace rl::render {
+
+// Sets a font that has the Greek letters used in titles (DejaVu Sans when installed).
+void apply_font(vtkTextProperty* t, bool bold);
 
 // Title at the top left of `ren`'s viewport (the title strip); font scaled to the window height.
 void add_title(vtkRenderer* ren, const std::string& text, int window_height);

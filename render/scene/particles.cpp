@@ -142,7 +142,7 @@ std::size_t add_spheres(vtkRenderer* ren, const SphereSet& set, const ViewMappin
   std::map<int, std::vector<std::size_t>> classes;
   for (std::size_t i = 0; i < set.size(); ++i)
     if (keep[i]) {
-      const int key = std::max(2, static_cast<int>(std::lround(4.0 * set.r[i] * ppu)));
+      const int key = static_cast<int>(std::lround(2.0 * point_diameter_px(set.r[i], ppu)));
       classes[key].push_back(i);
     }
   std::size_t drawn = 0;

@@ -5,6 +5,13 @@
 #include <limits>
 
 namespace rl::render {
+namespace {
+constexpr float kMargin = 0.25f;  // pixels: projection round-off between this pass and GL
+}  // namespace
+
+double point_diameter_px(double r, double ppu) {
+  return 0.5 * std::max(2.0, std::round(4.0 * r * ppu));
+}
 
 std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vector<double>& r,
                                   const ViewMapping& v) {
@@ -23,7 +30,7 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
                                                 d[2] * B.right[2]));
     sy[i] = static_cast<float>(0.5 * H + ppu * (d[0] * B.up[0] + d[1] * B.up[1] + d[2] * B.up[2]));
     sd[i] = static_cast<float>(d[0] * B.dir[0] + d[1] * B.dir[1] + d[2] * B.dir[2]);
-    sr[i] = static_cast<float>(r[i] * ppu);
+    sr[i] = static_cast<float>(0.5 * point_diameter_px(r[i], ppu));
   }
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> zbuf(static_cast<std::size_t>(W) * H, inf);
@@ -31,7 +38,7 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
 
   // Pass 1: front-surface depth of the shrunk discs (pixel centres at +0.5).
   for (std::size_t i = 0; i < n; ++i) {
-    const float R = sr[i] - 1.0f;
+    const float R = sr[i] - kMargin;
     if (R <= 0.5f) continue;  // too small to hide anything reliably
     const int x0 = std::max(0, static_cast<int>(std::floor(sx[i] - R)));
     const int x1 = std::min(W - 1, static_cast<int>(std::ceil(sx[i] + R)));
@@ -54,7 +61,7 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
   // Pass 2: a sphere is kept when its grown disc reaches a pixel where it is at least as near as
   // the nearest shrunk occluder.
   for (std::size_t i = 0; i < n; ++i) {
-    const float R = sr[i] + 1.0f;
+    const float R = sr[i] + kMargin;
     const int x0 = std::max(0, static_cast<int>(std::floor(sx[i] - R)));
     const int x1 = std::min(W - 1, static_cast<int>(std::ceil(sx[i] + R)));
     const int y0 = std::max(0, static_cast<int>(std::floor(sy[i] - R)));
