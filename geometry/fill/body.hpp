@@ -31,7 +31,7 @@ public:
 
 private:
   ShModel s_;
-  ShBasis b_;
+  RadialEvaluator r_;
   TriMesh mesh_;
   std::unique_ptr<RayCaster> rc_;
   Eigen::Vector3d lo_, hi_;

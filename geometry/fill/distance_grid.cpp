@@ -4,7 +4,8 @@
 
 namespace rl::geom {
 
-Body::Body(const ShModel& s, int level) : s_(s), b_(s.degree), mesh_(sh_mesh(s, level)) {
+Body::Body(const ShModel& s, int level)
+    : s_(s), r_(s.degree, s.a.data()), mesh_(sh_mesh(s, level)) {
   rc_ = std::make_unique<RayCaster>(mesh_);
   lo_ = hi_ = mesh_.vertices[0];
   for (const auto& v : mesh_.vertices) {
@@ -19,7 +20,7 @@ bool Body::inside(const Eigen::Vector3d& p) const {
     if (rho == 0) return s_.a(0, 0) > 0;
     const double ct = p.z() / rho;
     const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
-    return rho < b_.eval_sum(s_.a.data(), ct, st, std::atan2(p.y(), p.x()));
+    return rho < r_(ct, st, std::atan2(p.y(), p.x()));
   }
   // An irrational-ish direction avoids grazing the icosphere's edges systematically.
   return rc_->hits(p, Eigen::Vector3d(0.5773, 0.5914, 0.5633)).size() % 2 == 1;

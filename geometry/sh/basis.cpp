@@ -137,4 +137,73 @@ double ShBasis::eval_sum(const double* a, double ct, double st, double phi) cons
   return total;
 }
 
+RadialEvaluator::RadialEvaluator(int degree, const double* a) : b_(degree) {
+  const int L = degree;
+  packed_.reserve(2 * b_.off_[L + 1]);
+  for (int m = 0; m <= L; ++m)
+    for (int n = m; n <= L; ++n) {
+      packed_.push_back(a[sh_index(n, m)]);
+      packed_.push_back(m > 0 ? a[sh_index(n, -m)] : 0.0);
+    }
+}
+
+double RadialEvaluator::operator()(double ct, double st, double phi) const {
+  const int L = b_.L_;
+  // The sectoral seeds Pbar_m^m and cos/sin(m phi) first (short chains), then the n-recurrences
+  // of two orders at a time: each recurrence is a dependent chain, interleaving two of them
+  // lets the CPU overlap their latencies (~2x at degree 15).
+  double pmm[201], cmv[201], smv[201];
+  const double c1 = std::cos(phi), s1 = std::sin(phi);
+  pmm[0] = b_.amm_[0];
+  cmv[0] = 1;
+  smv[0] = 0;
+  for (int m = 1; m <= L; ++m) {
+    pmm[m] = pmm[m - 1] * b_.amm_[m] * st;
+    cmv[m] = cmv[m - 1] * c1 - smv[m - 1] * s1;
+    smv[m] = smv[m - 1] * c1 + cmv[m - 1] * s1;
+  }
+  double total = 0;
+  const double* pk = packed_.data();
+  int m = 0;
+  for (; m + 1 <= L; m += 2) {
+    // Orders m (length L-m+1) and m+1 (length L-m).
+    const double* am0 = b_.a_.data() + b_.off_[m];
+    const double* bm0 = b_.b_.data() + b_.off_[m];
+    const double* am1 = b_.a_.data() + b_.off_[m + 1];
+    const double* bm1 = b_.b_.data() + b_.off_[m + 1];
+    const double* pk1 = pk + 2 * (L - m + 1);
+    double sc0 = pk[0] * pmm[m], ss0 = pk[1] * pmm[m];
+    double sc1 = pk1[0] * pmm[m + 1], ss1 = pk1[1] * pmm[m + 1];
+    double p20 = 0, p10 = pmm[m], p21 = 0, p11 = pmm[m + 1];
+    const int len1 = L - m - 1;
+    for (int q = 1; q <= len1; ++q) {
+      const double p0 = am0[q] * (ct * p10 - bm0[q] * p20);
+      const double p1 = am1[q] * (ct * p11 - bm1[q] * p21);
+      p20 = p10;
+      p10 = p0;
+      p21 = p11;
+      p11 = p1;
+      sc0 += pk[2 * q] * p0;
+      ss0 += pk[2 * q + 1] * p0;
+      sc1 += pk1[2 * q] * p1;
+      ss1 += pk1[2 * q + 1] * p1;
+    }
+    { // the last degree of order m
+      const int q = len1 + 1;
+      const double p0 = am0[q] * (ct * p10 - bm0[q] * p20);
+      sc0 += pk[2 * q] * p0;
+      ss0 += pk[2 * q + 1] * p0;
+    }
+    total += (m == 0 ? sc0 : std::numbers::sqrt2 * (cmv[m] * sc0 + smv[m] * ss0)) +
+             std::numbers::sqrt2 * (cmv[m + 1] * sc1 + smv[m + 1] * ss1);
+    pk = pk1 + 2 * (L - m);
+  }
+  if (m == L) { // odd count of orders: the sectoral term m = L alone
+    const double v = pk[0] * pmm[m] * (m == 0 ? 1.0 : std::numbers::sqrt2 * cmv[m]) +
+                     (m == 0 ? 0.0 : std::numbers::sqrt2 * smv[m] * pk[1] * pmm[m]);
+    total += v;
+  }
+  return total;
+}
+
 } // namespace rl::geom

@@ -34,10 +34,25 @@ public:
   double eval_sum(const double* a, double ct, double st, double phi) const;
 
 private:
+  friend class RadialEvaluator;
   int L_;
   std::vector<double> amm_;   // Pbar_m^m = amm_[m] sin t Pbar_{m-1}^{m-1}
   std::vector<double> a_, b_; // per (n,m) recurrence coefficients, packed by m then n
   std::vector<int> off_;      // packed offset of order m
+};
+
+// Fast r(theta, phi) for one coefficient set: coefficients repacked by order m (interleaved
+// cos/sin pairs along n) so the inner recurrence streams through memory. Same values as
+// ShBasis::eval_sum.
+class RadialEvaluator {
+public:
+  RadialEvaluator(int degree, const double* a);
+  int degree() const { return b_.degree(); }
+  double operator()(double ct, double st, double phi) const;
+
+private:
+  ShBasis b_;
+  std::vector<double> packed_; // for each m: (a_{n,m}, a_{n,-m}) for n = m..L
 };
 
 } // namespace rl::geom

@@ -102,17 +102,52 @@ std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centr
 ShModel fit_radial_quadrature(const SphereGrid& g, const std::vector<double>& r, int degree) {
   if (g.n_theta() <= degree || g.n_phi() <= 2 * degree)
     throw GeometryError("quadrature SH fit: grid too coarse for degree " + std::to_string(degree));
+  if (r.size() != g.size())
+    throw GeometryError("quadrature SH fit: sample count does not match the grid");
   const ShBasis b(degree);
   const int K = b.count();
   ShModel m;
   m.degree = degree;
   m.kind = ShKind::Radial;
   m.a = Eigen::MatrixXd::Zero(K, 1);
-  std::vector<double> y(K);
-  Eigen::Map<Eigen::VectorXd> yv(y.data(), K);
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    b.eval(g.cos_theta(i), g.sin_theta(i), g.phi(i), y.data());
-    m.a.col(0) += (g.weight(i) * r[i]) * yv;
+  // a_nm = sum_i w_i r_i Y_nm(i), done ring by ring: the phi sums C_m = sum r cos(m phi),
+  // S_m = sum r sin(m phi) first (O(N L)), then the Legendre part once per ring (O(n_theta K)),
+  // instead of evaluating all K harmonics at every point (O(N K)).
+  const int np = g.n_phi();
+  std::vector<double> C(degree + 1), S(degree + 1), y(K);
+  std::vector<double> cp(np), sp(np), cm(np), sm(np);
+  for (int j = 0; j < np; ++j) {
+    cp[j] = std::cos(g.phi(j));
+    sp[j] = std::sin(g.phi(j));
+  }
+  for (int it = 0; it < g.n_theta(); ++it) {
+    const double* rr = r.data() + std::size_t(it) * np;
+    std::fill(cm.begin(), cm.end(), 1.0);
+    std::fill(sm.begin(), sm.end(), 0.0);
+    for (int mm = 0; mm <= degree; ++mm) {
+      double c = 0, s = 0;
+      for (int j = 0; j < np; ++j) {
+        c += rr[j] * cm[j];
+        s += rr[j] * sm[j];
+        const double cn = cm[j] * cp[j] - sm[j] * sp[j];
+        sm[j] = sm[j] * cp[j] + cm[j] * sp[j];
+        cm[j] = cn;
+      }
+      C[mm] = c;
+      S[mm] = s;
+    }
+    // Basis at phi = 0 gives Pbar_n^m (times sqrt 2 for m > 0) in the +m slots.
+    const std::size_t i0 = std::size_t(it) * np;
+    b.eval(g.cos_theta(i0), g.sin_theta(i0), 0.0, y.data());
+    const double w = g.weight(i0); // includes dphi
+    for (int n = 0; n <= degree; ++n) {
+      m.a(sh_index(n, 0), 0) += w * y[sh_index(n, 0)] * C[0];
+      for (int mm = 1; mm <= n; ++mm) {
+        const double p = y[sh_index(n, mm)]; // sqrt(2) Pbar_n^m
+        m.a(sh_index(n, mm), 0) += w * p * C[mm];
+        m.a(sh_index(n, -mm), 0) += w * p * S[mm];
+      }
+    }
   }
   return m;
 }

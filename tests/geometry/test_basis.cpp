@@ -127,5 +127,6 @@ TEST(ShBasis, EvalSumEqualsDotProduct) {
     for (int k = 0; k < b.count(); ++k)
       dot += a[k] * y[k];
     EXPECT_NEAR(b.eval_sum(a.data(), std::cos(t), std::sin(t), 2.5), dot, 1e-13);
+    EXPECT_NEAR(RadialEvaluator(L, a.data())(std::cos(t), std::sin(t), 2.5), dot, 1e-13);
   }
 }
