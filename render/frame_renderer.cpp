@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkImageData.h>
 #include <vtkLookupTable.h>
 #include <vtkPolyData.h>
 #include <vtkRenderWindow.h>
@@ -57,7 +60,8 @@ namespace {
 // Layout in normalised window coordinates: a title strip on top, the views, a side panel for
 // the colour bar or legend.
 constexpr double kTitleBottom = 0.92;
-constexpr double kPanelLeft = 0.84;
+constexpr double kBarPanelLeft = 0.86;    // colour bar
+constexpr double kLegendPanelLeft = 0.78; // categorical legend: longer labels
 
 struct Viewport {
   double x0, y0, x1, y1;
@@ -69,7 +73,7 @@ vtkRenderer* add_renderer(vtkRenderWindow* win, const Viewport& v) {
   ren->SetBackground(1.0, 1.0, 1.0);
   ren->UseFXAAOff();
   win->AddRenderer(ren);
-  return ren;  // owned by the window
+  return ren; // owned by the window
 }
 
 ViewMapping fit_view(vtkRenderer* ren, const Viewport& v, int W, int H, const double bounds[6],
@@ -78,8 +82,7 @@ ViewMapping fit_view(vtkRenderer* ren, const Viewport& v, int W, int H, const do
   m.width = std::max(1, static_cast<int>(std::lround((v.x1 - v.x0) * W)));
   m.height = std::max(1, static_cast<int>(std::lround((v.y1 - v.y0) * H)));
   m.basis = view_basis(preset);
-  m.parallel_scale =
-      fit_camera(ren, bounds, preset, static_cast<double>(m.width) / m.height);
+  m.parallel_scale = fit_camera(ren, bounds, preset, static_cast<double>(m.width) / m.height);
   m.focal = {0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
              0.5 * (bounds[4] + bounds[5])};
   return m;
@@ -97,7 +100,9 @@ void lift_new_actors(vtkRenderer* ren, int before, const ViewBasis& b, double di
   }
 }
 
-int actor_count(vtkRenderer* ren) { return ren->GetActors()->GetNumberOfItems(); }
+int actor_count(vtkRenderer* ren) {
+  return ren->GetActors()->GetNumberOfItems();
+}
 
 std::string file_stamp(const std::string& path) {
   std::error_code ec;
@@ -106,7 +111,7 @@ std::string file_stamp(const std::string& path) {
          std::to_string(fs::last_write_time(path, ec).time_since_epoch().count());
 }
 
-}  // namespace
+} // namespace
 
 struct FrameRenderer::Impl {
   FrameOptions opt;
@@ -172,8 +177,12 @@ FrameRenderer::FrameRenderer(FrameOptions options) : impl_(std::make_unique<Impl
 }
 FrameRenderer::~FrameRenderer() = default;
 
-void FrameRenderer::set_range(double lo, double hi) { impl_->opt.range = std::make_pair(lo, hi); }
-const FrameOptions& FrameRenderer::options() const { return impl_->opt; }
+void FrameRenderer::set_range(double lo, double hi) {
+  impl_->opt.range = std::make_pair(lo, hi);
+}
+const FrameOptions& FrameRenderer::options() const {
+  return impl_->opt;
+}
 Backend FrameRenderer::backend() const {
   return impl_->ctx ? impl_->ctx->backend() : Backend::Auto;
 }
@@ -184,17 +193,19 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
   const FrameOptions& o = I.opt;
   FrameInfo info;
 
-  auto grid = read_particles(
-      vtu, o.field == Field::Displacement ? std::vector<std::string>{"displacement"}
-                                          : std::vector<std::string>{});
+  auto grid =
+      read_particles(vtu, o.field == Field::Displacement ? std::vector<std::string>{"displacement"}
+                                                         : std::vector<std::string>{});
   info.time = snapshot_time(grid, 0.0);
   info.particles = static_cast<std::size_t>(grid->GetNumberOfPoints());
   I.load_run_files(vtu);
+  const auto t_read = std::chrono::steady_clock::now();
   const SnapshotEntry files = companions_of(vtu, info.time);
 
   SphereSet spheres = spheres_of(grid);
   double max_r = 0.0;
-  for (double r : spheres.r) max_r = std::max(max_r, r);
+  for (double r : spheres.r)
+    max_r = std::max(max_r, r);
   double bounds[6] = {0, 1, 0, 1, 0, 1};
   if (info.particles > 0) {
     grid->GetBounds(bounds);
@@ -215,10 +226,13 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
   {
     // Fresh renderers per frame; the window keeps its shader cache across frames.
     auto* rens = win->GetRenderers();
-    while (rens->GetNumberOfItems() > 0) win->RemoveRenderer(rens->GetFirstRenderer());
+    while (rens->GetNumberOfItems() > 0)
+      win->RemoveRenderer(rens->GetFirstRenderer());
   }
   const int W = o.width, H = o.height;
   vtkRenderer* title_ren = add_renderer(win, {0.0, kTitleBottom, 1.0, 1.0});
+  const bool legend = o.field == Field::Cracks || o.field == Field::Forces;
+  const double kPanelLeft = legend ? kLegendPanelLeft : kBarPanelLeft;
   vtkRenderer* panel = add_renderer(win, {kPanelLeft, 0.0, 1.0, kTitleBottom});
   const CameraPreset main_cam = resolve_camera(o.camera, two_d);
   std::string what;
@@ -335,22 +349,31 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     }
     const DisplayUnit u = display_unit("N", info.range.second);
     char buf[64];
-    std::snprintf(buf, sizeof buf, "widest: %.3g %s", info.range.second * u.factor,
-                  u.unit.c_str());
+    std::snprintf(buf, sizeof buf, "widest %.3g %s", info.range.second * u.factor, u.unit.c_str());
     add_legend(panel,
                {{palette::compression, "compression: " + std::to_string(st.compression)},
                 {palette::tension, "tension: " + std::to_string(st.tension)},
-                {palette::text, "|F_n|, " + std::string(buf)}},
+                {palette::text, "|F_n| " + std::string(buf)}},
                H);
     what = "contact forces";
     break;
   }
   }
   add_title(title_ren, I.title_for(info.time) + "      [" + what + "]", H);
-  I.ctx->render_to_png(png);
-  info.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const auto t_scene = std::chrono::steady_clock::now();
+  auto image = I.ctx->render_and_capture();
+  const auto t_draw = std::chrono::steady_clock::now();
+  write_png(image, png);
+  const auto t_end = std::chrono::steady_clock::now();
+  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  info.seconds = secs(t_start, t_end);
+  // Phase times for tuning (docs/RENDER.md): ROCKLAB_RENDER_PROFILE=1.
+  if (const char* p = std::getenv("ROCKLAB_RENDER_PROFILE"); p && *p == '1')
+    std::fprintf(stderr,
+                 "[render] %s: read %.3f s, scene %.3f s, draw+readback %.3f s, png %.3f s\n",
+                 png.c_str(), secs(t_start, t_read), secs(t_read, t_scene), secs(t_scene, t_draw),
+                 secs(t_draw, t_end));
   return info;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -18,12 +18,12 @@
 namespace rl::render {
 
 enum class Field { Displacement, Cracks, Pressure, Forces };
-Field parse_field(const std::string& name);  // displacement|cracks|pressure|forces; throws
+Field parse_field(const std::string& name); // displacement|cracks|pressure|forces; throws
 const char* field_name(Field f);
 
 struct FrameOptions {
   Field field = Field::Displacement;
-  Component component = Component::Magnitude;  // displacement: |u| or one component
+  Component component = Component::Magnitude; // displacement: |u| or one component
   int width = 1280, height = 720;
   Backend backend = Backend::Auto;
   CameraPreset camera = CameraPreset::Auto;
@@ -31,22 +31,23 @@ struct FrameOptions {
   // that gets the widest tube). Unset: the range grows over the frames rendered so far (a series
   // render computes it over the whole series first and sets it).
   std::optional<std::pair<double, double>> range;
-  bool section = true;  // displacement (3D): central section cut-away beside the whole specimen
-  bool ghost = true;    // cracks/forces (3D): faded outer shell of the intact specimen
+  bool section = true; // displacement (3D): central section cut-away beside the whole specimen
+  bool ghost = true;   // cracks/forces (3D): faded outer shell of the intact specimen
   bool walls = true;
-  bool cull = true;  // CPU occlusion culling of hidden spheres (off only to check it changes nothing)
-  double crack_scale = 1.0;   // crack disc radius = bond radius × crack_scale
-  std::string reference_vtu;  // displacement relative to this snapshot (matched by particle id)
-  std::string run_dir;        // summary.json, cracks.csv, history.csv; "" = the snapshot's run
-  std::string title;          // title prefix; "" = the run directory's name
+  bool cull =
+      true; // CPU occlusion culling of hidden spheres (off only to check it changes nothing)
+  double crack_scale = 1.0;  // crack disc radius = bond radius × crack_scale
+  std::string reference_vtu; // displacement relative to this snapshot (matched by particle id)
+  std::string run_dir;       // summary.json, cracks.csv, history.csv; "" = the snapshot's run
+  std::string title;         // title prefix; "" = the run directory's name
 };
 
 struct FrameInfo {
-  double time = 0.0;               // s, the snapshot's TIME
-  std::size_t particles = 0;       // in the snapshot
-  std::size_t spheres_drawn = 0;   // after cut and occlusion culling, over all views
-  std::pair<double, double> range{0.0, 0.0};  // colour range used (SI)
-  double seconds = 0.0;            // wall time of this call (read, build, render, PNG)
+  double time = 0.0;                         // s, the snapshot's TIME
+  std::size_t particles = 0;                 // in the snapshot
+  std::size_t spheres_drawn = 0;             // after cut and occlusion culling, over all views
+  std::pair<double, double> range{0.0, 0.0}; // colour range used (SI)
+  double seconds = 0.0;                      // wall time of this call (read, build, render, PNG)
 };
 
 class FrameRenderer {
@@ -72,4 +73,4 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -98,4 +98,4 @@ SeriesResult render_series(const std::string& run_dir, const SeriesOptions& so) 
   return r;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -14,13 +14,13 @@ namespace rl::render {
 
 struct SeriesOptions {
   FrameOptions frame;
-  std::string out_dir;  // "" = <run-dir>/render
+  std::string out_dir; // "" = <run-dir>/render
   bool video = false;
   VideoOptions video_options;
-  bool plots = true;       // history.csv plots
-  bool export_vtk = true;  // cracks.pvd / walls.vtp for ParaView
-  int every = 1;           // render every n-th snapshot
-  int reference_index = -1;  // displacement relative to this snapshot index (-1: none)
+  bool plots = true;        // history.csv plots
+  bool export_vtk = true;   // cracks.pvd / walls.vtp for ParaView
+  int every = 1;            // render every n-th snapshot
+  int reference_index = -1; // displacement relative to this snapshot index (-1: none)
 };
 
 struct SeriesResult {
@@ -39,4 +39,4 @@ std::pair<double, double> series_range(const std::vector<SnapshotEntry>& snapsho
 
 SeriesResult render_series(const std::string& run_dir, const SeriesOptions& options);
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -74,12 +74,13 @@ void render_command(const RenderArgs& a) {
   if (so.frame.field != render::Field::Cracks)
     std::printf("colour range %.6g .. %.6g (SI)\n", r.range.first, r.range.second);
   if (!r.video.empty()) std::printf("video %s\n", r.video.c_str());
-  for (const auto& p : r.plots) std::printf("plot %s\n", p.c_str());
+  for (const auto& p : r.plots)
+    std::printf("plot %s\n", p.c_str());
   if (!r.exported.cracks_pvd.empty()) std::printf("ParaView %s\n", r.exported.cracks_pvd.c_str());
   if (!r.exported.walls_vtp.empty()) std::printf("ParaView %s\n", r.exported.walls_vtp.c_str());
 }
 
-}  // namespace
+} // namespace
 
 void register_render(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
@@ -111,4 +112,4 @@ void register_render(CLI::App& app) {
   cmd->callback([a] { render_command(*a); });
 }
 
-}  // namespace rl::cli
+} // namespace rl::cli

@@ -26,10 +26,16 @@ typedef void (*rl_gl_fn)(void);
 static int rl_shim_active = 0;
 static char rl_dummy_display[64]; /* address only: handed to GLEW, which passes it back to us */
 
-void rl_glx_shim_set_active(int active) { rl_shim_active = active; }
-int rl_glx_shim_is_active(void) { return rl_shim_active; }
+void rl_glx_shim_set_active(int active) {
+  rl_shim_active = active;
+}
+int rl_glx_shim_is_active(void) {
+  return rl_shim_active;
+}
 
-static void* rl_next(const char* name) { return dlsym(RTLD_NEXT, name); }
+static void* rl_next(const char* name) {
+  return dlsym(RTLD_NEXT, name);
+}
 
 Display* glXGetCurrentDisplay(void) {
   if (rl_shim_active) return (Display*)rl_dummy_display;
@@ -49,7 +55,8 @@ int glXQueryVersion(Display* dpy, int* major, int* minor) {
 
 const char* glXGetClientString(Display* dpy, int name) {
   if (rl_shim_active) return ""; /* no GLX extensions */
-  const char* (*real)(Display*, int) = (const char* (*)(Display*, int))rl_next("glXGetClientString");
+  const char* (*real)(Display*, int) =
+      (const char* (*)(Display*, int))rl_next("glXGetClientString");
   return real ? real(dpy, name) : NULL;
 }
 

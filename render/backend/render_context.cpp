@@ -51,7 +51,7 @@ struct RenderContext::Impl {
   Backend backend = Backend::OSMesa;
   int width = 0, height = 0;
   OSMesaContext osmesa = nullptr;
-  std::vector<unsigned char> buffer;  // OSMesa's default framebuffer (VTK renders into its own FBO)
+  std::vector<unsigned char> buffer; // OSMesa's default framebuffer (VTK renders into its own FBO)
   vtkSmartPointer<vtkRenderWindow> window;
   vtkSmartPointer<vtkWindowToImageFilter> grab;
   vtkSmartPointer<vtkCallbackCommand> make_current, is_current;
@@ -109,7 +109,7 @@ struct RenderContext::Impl {
   }
 
   void create_glx() {
-    window = vtkSmartPointer<vtkRenderWindow>::New();  // vtkXOpenGLRenderWindow on this VTK
+    window = vtkSmartPointer<vtkRenderWindow>::New(); // vtkXOpenGLRenderWindow on this VTK
     window->SetOffScreenRendering(1);
     window->SetSize(width, height);
   }
@@ -118,8 +118,8 @@ struct RenderContext::Impl {
 RenderContext::RenderContext(int width, int height, Backend backend)
     : impl_(std::make_unique<Impl>()) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
-    throw std::runtime_error("render size " + std::to_string(width) + "x" +
-                             std::to_string(height) + ": each side must be in 16..8192");
+    throw std::runtime_error("render size " + std::to_string(width) + "x" + std::to_string(height) +
+                             ": each side must be in 16..8192");
   impl_->backend = resolve_backend(backend);
   impl_->width = width;
   impl_->height = height;
@@ -149,10 +149,18 @@ RenderContext::~RenderContext() {
   }
 }
 
-vtkRenderWindow* RenderContext::window() { return impl_->window; }
-Backend RenderContext::backend() const { return impl_->backend; }
-int RenderContext::width() const { return impl_->width; }
-int RenderContext::height() const { return impl_->height; }
+vtkRenderWindow* RenderContext::window() {
+  return impl_->window;
+}
+Backend RenderContext::backend() const {
+  return impl_->backend;
+}
+int RenderContext::width() const {
+  return impl_->width;
+}
+int RenderContext::height() const {
+  return impl_->height;
+}
 
 void RenderContext::resize(int width, int height) {
   if (width == impl_->width && height == impl_->height) return;
@@ -193,9 +201,11 @@ void write_png(vtkImageData* image, const std::string& path) {
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
   writer->SetInputData(image);
   writer->SetFileName(path.c_str());
-  writer->SetCompressionLevel(3);  // zlib level: 3 is ~4x faster than the default at ~10% size
+  // zlib level 1: several times faster than the default (5) and only slightly larger for
+  // these mostly-white figures; PNG writing was a third of the frame time.
+  writer->SetCompressionLevel(1);
   writer->Write();
   if (writer->GetErrorCode() != 0) throw std::runtime_error(path + ": cannot write PNG");
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -19,7 +19,7 @@ enum class Backend { Auto, OSMesa, GLX };
 // Auto → GLX when DISPLAY is set and non-empty, else OSMesa. The environment variable
 // ROCKLAB_RENDER_BACKEND=osmesa|glx overrides Auto.
 Backend resolve_backend(Backend requested);
-Backend parse_backend(const std::string& name);  // "auto", "osmesa", "glx"; throws otherwise
+Backend parse_backend(const std::string& name); // "auto", "osmesa", "glx"; throws otherwise
 const char* backend_name(Backend b);
 
 class RenderContext {
@@ -51,4 +51,4 @@ private:
 // Writes an RGB(A) image as PNG; throws naming the file on failure.
 void write_png(vtkImageData* image, const std::string& path);
 
-}  // namespace rl::render
+} // namespace rl::render

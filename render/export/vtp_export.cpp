@@ -83,4 +83,4 @@ ExportResult export_run(const std::string& run_dir, const std::vector<SnapshotEn
   return r;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -19,7 +19,7 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
 
 struct ExportResult {
   std::string cracks_pvd;             // "" when the run has no cracks.csv
-  std::vector<std::string> crack_vtp;  // one per snapshot, cracks broken up to its time
+  std::vector<std::string> crack_vtp; // one per snapshot, cracks broken up to its time
   std::string walls_vtp;              // "" when summary.json lists no walls
 };
 
@@ -27,4 +27,4 @@ struct ExportResult {
 ExportResult export_run(const std::string& run_dir, const std::vector<SnapshotEntry>& snapshots,
                         const std::string& out_dir);
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -22,7 +22,7 @@ std::vector<std::string> split_line(const std::string& line) {
   return cells;
 }
 
-}  // namespace
+} // namespace
 
 int CsvTable::find(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
@@ -54,7 +54,8 @@ double CsvTable::number(std::size_t row, int column) const {
 
 std::vector<double> CsvTable::numbers(int column) const {
   std::vector<double> out(rows.size());
-  for (std::size_t r = 0; r < rows.size(); ++r) out[r] = number(r, column);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    out[r] = number(r, column);
   return out;
 }
 
@@ -84,4 +85,4 @@ CsvTable read_csv(const std::string& path) {
   return t;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

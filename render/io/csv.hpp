@@ -12,7 +12,7 @@ struct CsvTable {
   std::string path;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  std::vector<int> line_of_row;  // 1-based line number of each row in the file, for messages
+  std::vector<int> line_of_row; // 1-based line number of each row in the file, for messages
 
   // Index of a header column; -1 if absent.
   int find(const std::string& name) const;
@@ -26,4 +26,4 @@ struct CsvTable {
 
 CsvTable read_csv(const std::string& path);
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -10,11 +10,12 @@ namespace rl::render {
 namespace {
 
 std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (auto& c : s)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
-}  // namespace
+} // namespace
 
 std::vector<int> History::columns_containing(const std::string& needle) const {
   std::vector<int> out;
@@ -68,4 +69,4 @@ std::string state_annotation(const History& h, double t) {
   return out;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

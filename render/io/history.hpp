@@ -11,7 +11,7 @@ namespace rl::render {
 
 struct History {
   CsvTable table;
-  std::vector<double> time;  // the `time` column
+  std::vector<double> time; // the `time` column
 
   // First column whose name contains `needle` (case-insensitive), skipping `step`, `time` and,
   // unless the needle is "energy", energy columns (strain_energy is not a strain).
@@ -29,4 +29,4 @@ std::optional<History> read_history(const std::string& path);
 // neither exists. Strains are shown in percent, stresses in MPa (SI values in the file).
 std::string state_annotation(const History& h, double t);
 
-}  // namespace rl::render
+} // namespace rl::render

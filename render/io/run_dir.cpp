@@ -36,8 +36,7 @@ Vec3 vec3(const nlohmann::json& j, const std::string& where, const char* key, co
     return dflt;
   }
   const auto& a = j.at(key);
-  if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() ||
-      !a[2].is_number())
+  if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number())
     throw std::runtime_error(where + ": field '" + key + "' must be an array of 3 numbers");
   return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()};
 }
@@ -52,7 +51,7 @@ double number(const nlohmann::json& j, const std::string& where, const char* key
   return j.at(key).get<double>();
 }
 
-}  // namespace
+} // namespace
 
 SnapshotEntry companions_of(const std::string& vtu_path, double time) {
   SnapshotEntry e;
@@ -199,4 +198,4 @@ std::vector<Crack> read_cracks(const std::string& path) {
   return out;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

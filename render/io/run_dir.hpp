@@ -15,9 +15,9 @@ using Vec3 = std::array<double, 3>;
 // One entry of particles.pvd.
 struct SnapshotEntry {
   double time = 0.0;
-  std::string vtu;       // absolute path of snapshots/particles_NNNNNN.vtu
-  std::string contacts;  // snapshots/contacts_NNNNNN.vtp (may not exist)
-  std::string fluid;     // snapshots/fluid_NNNNNN.vtp (may not exist)
+  std::string vtu;      // absolute path of snapshots/particles_NNNNNN.vtu
+  std::string contacts; // snapshots/contacts_NNNNNN.vtp (may not exist)
+  std::string fluid;    // snapshots/fluid_NNNNNN.vtp (may not exist)
 };
 
 // Wall geometry from summary.json "walls" (shape defined in OUTPUTS.md "Render notes").
@@ -39,7 +39,7 @@ struct Borehole {
 };
 
 struct RunSummary {
-  std::string scenario_type;  // "" when summary.json does not say
+  std::string scenario_type; // "" when summary.json does not say
   std::vector<Wall> walls;
   std::optional<Borehole> borehole;
 };
@@ -48,8 +48,8 @@ struct Crack {
   double time = 0.0;
   Vec3 x{}, n{};
   double radius = 0.0;
-  bool shear = false;  // else tensile
-  bool joint = false;  // else matrix
+  bool shear = false; // else tensile
+  bool joint = false; // else matrix
 };
 
 // Snapshots listed in <dir>/particles.pvd, sorted by time. Throws naming the file if missing or
@@ -65,4 +65,4 @@ RunSummary read_summary(const std::string& path);
 // cracks.csv; missing file → no cracks. Bad rows throw naming file, line and column.
 std::vector<Crack> read_cracks(const std::string& path);
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -25,7 +25,7 @@ template <class Reader> void read_checked(Reader* reader, const std::string& pat
                              std::to_string(reader->GetErrorCode()) + ")");
 }
 
-}  // namespace
+} // namespace
 
 vtkSmartPointer<vtkUnstructuredGrid> read_particles(const std::string& path,
                                                     const std::vector<std::string>& required) {
@@ -71,4 +71,4 @@ double snapshot_time(vtkDataSet* data, double fallback) {
   return a->GetComponent(0, 0);
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -23,4 +23,4 @@ vtkSmartPointer<vtkPolyData> read_fluid(const std::string& path);
 // Field data TIME of a snapshot; `fallback` when absent.
 double snapshot_time(vtkDataSet* data, double fallback);
 
-}  // namespace rl::render
+} // namespace rl::render

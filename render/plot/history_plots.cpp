@@ -23,7 +23,7 @@
 namespace rl::render {
 
 Rgb plot_colour(std::size_t i) {
-  static const Rgb c[] = {{31, 119, 180}, {214, 39, 40},  {44, 160, 44}, {255, 127, 14},
+  static const Rgb c[] = {{31, 119, 180},  {214, 39, 40}, {44, 160, 44},  {255, 127, 14},
                           {148, 103, 189}, {140, 86, 75}, {23, 190, 207}, {127, 127, 127}};
   return c[i % (sizeof c / sizeof c[0])];
 }
@@ -31,7 +31,8 @@ Rgb plot_colour(std::size_t i) {
 void plot_png(RenderContext& ctx, const PlotSpec& spec, const std::string& png) {
   vtkRenderWindow* win = ctx.window();
   auto* rens = win->GetRenderers();
-  while (rens->GetNumberOfItems() > 0) win->RemoveRenderer(rens->GetFirstRenderer());
+  while (rens->GetNumberOfItems() > 0)
+    win->RemoveRenderer(rens->GetFirstRenderer());
   auto view = vtkSmartPointer<vtkContextView>::New();
   view->SetRenderWindow(win);
   view->GetRenderer()->SetBackground(1, 1, 1);
@@ -56,7 +57,7 @@ void plot_png(RenderContext& ctx, const PlotSpec& spec, const std::string& png) 
     axis->GetLabelProperties()->SetFontSize(fs);
     axis->GetGridPen()->SetColor(220, 220, 220);
   }
-  std::vector<vtkSmartPointer<vtkTable>> tables;  // kept alive until the render
+  std::vector<vtkSmartPointer<vtkTable>> tables; // kept alive until the render
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
     const auto& s = spec.series[i];
     auto table = vtkSmartPointer<vtkTable>::New();
@@ -93,17 +94,19 @@ std::vector<std::string> history_plots(const std::string& csv, const std::string
   const bool ms = tmax < 1.0;
   std::vector<double> t = h->time;
   if (ms)
-    for (auto& v : t) v *= 1e3;
+    for (auto& v : t)
+      v *= 1e3;
   const std::string t_label = ms ? "time [ms]" : "time [s]";
   auto scaled = [&](int col, double f) {
     auto v = h->table.numbers(col);
-    for (auto& x : v) x *= f;
+    for (auto& x : v)
+      x *= f;
     return v;
   };
   std::vector<std::pair<PlotSpec, std::string>> plots;
   if (const int e = h->column_containing("strain"); e >= 0) {
-    PlotSpec p{"Stress–strain", h->table.header[static_cast<std::size_t>(e)] + " [%]",
-               "stress [MPa]", {}};
+    PlotSpec p{
+        "Stress–strain", h->table.header[static_cast<std::size_t>(e)] + " [%]", "stress [MPa]", {}};
     const auto x = scaled(e, 100.0);
     for (int c : h->columns_containing("stress"))
       p.series.push_back({h->table.header[static_cast<std::size_t>(c)], x, scaled(c, 1e-6)});
@@ -148,4 +151,4 @@ std::vector<std::string> history_plots(const std::string& csv, const std::string
   return written;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -30,4 +30,4 @@ void plot_png(RenderContext& ctx, const PlotSpec& spec, const std::string& png);
 std::vector<std::string> history_plots(const std::string& history_csv, const std::string& out_dir,
                                        int width, int height, Backend backend = Backend::Auto);
 
-}  // namespace rl::render
+} // namespace rl::render

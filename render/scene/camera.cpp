@@ -16,9 +16,11 @@ Vec3d normalised(Vec3d v) {
 Vec3d cross(const Vec3d& a, const Vec3d& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double dot(const Vec3d& a, const Vec3d& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
-}  // namespace
+} // namespace
 
 CameraPreset parse_camera(const std::string& name) {
   if (name == "auto") return CameraPreset::Auto;
@@ -104,4 +106,4 @@ double fit_camera(vtkRenderer* ren, const double b[6], CameraPreset p, double as
   return scale;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -65,4 +65,4 @@ std::string format_time(double s) {
   return buf;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

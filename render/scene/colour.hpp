@@ -24,7 +24,7 @@ inline constexpr Rgb specimen{190, 190, 190};
 inline constexpr Rgb wall{120, 120, 130};
 inline constexpr Rgb background{255, 255, 255};
 inline constexpr Rgb text{20, 20, 20};
-}  // namespace palette
+} // namespace palette
 
 // Blue→cyan→green→yellow→red over [lo, hi], 256 entries, out-of-range values clamp. The rainbow
 // is what the displacement figures of the DEM literature use; it is also ordered in lightness
@@ -43,4 +43,4 @@ DisplayUnit display_unit(const std::string& si_unit, double max_abs);
 // "12.3 ms", "1.20 s": times for titles.
 std::string format_time(double seconds);
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -21,11 +21,12 @@ void basis_perpendicular(const Vec3& n, Vec3& a, Vec3& b) {
   const double d = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
   a = {t[0] - d * n[0], t[1] - d * n[1], t[2] - d * n[2]};
   const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  for (auto& x : a) x /= la;
+  for (auto& x : a)
+    x /= la;
   b = {n[1] * a[2] - n[2] * a[1], n[2] * a[0] - n[0] * a[2], n[0] * a[1] - n[1] * a[0]};
 }
 
-}  // namespace
+} // namespace
 
 Rgb crack_colour(const Crack& c) {
   if (c.joint) return c.shear ? palette::shear_joint : palette::tensile_joint;
@@ -65,7 +66,7 @@ vtkSmartPointer<vtkPolyData> crack_geometry(const std::vector<Crack>& cracks, do
   for (const auto& c : cracks) {
     if (c.time > t_max) continue;
     const double nl = std::sqrt(c.n[0] * c.n[0] + c.n[1] * c.n[1] + c.n[2] * c.n[2]);
-    if (!(nl > 0)) continue;  // a zero normal has no orientation to draw
+    if (!(nl > 0)) continue; // a zero normal has no orientation to draw
     const Vec3 n{c.n[0] / nl, c.n[1] / nl, c.n[2] / nl};
     const double R = c.radius * scale;
     if (two_d) {
@@ -86,9 +87,9 @@ vtkSmartPointer<vtkPolyData> crack_geometry(const std::vector<Crack>& cracks, do
       for (int k = 0; k < sides; ++k) {
         const double ang = 2.0 * M_PI * k / sides;
         const double ca = std::cos(ang) * R, sa = std::sin(ang) * R;
-        ids[k] = pts->InsertNextPoint(c.x[0] + ca * e1[0] + sa * e2[0],
-                                      c.x[1] + ca * e1[1] + sa * e2[1],
-                                      c.x[2] + ca * e1[2] + sa * e2[2]);
+        ids[k] =
+            pts->InsertNextPoint(c.x[0] + ca * e1[0] + sa * e2[0], c.x[1] + ca * e1[1] + sa * e2[1],
+                                 c.x[2] + ca * e1[2] + sa * e2[2]);
       }
       polys->InsertNextCell(sides, ids);
     }
@@ -114,8 +115,8 @@ vtkSmartPointer<vtkPolyData> crack_geometry(const std::vector<Crack>& cracks, do
   return pd;
 }
 
-CrackCounts add_cracks(vtkRenderer* ren, const std::vector<Crack>& cracks, double t_max,
-                       bool two_d, double scale) {
+CrackCounts add_cracks(vtkRenderer* ren, const std::vector<Crack>& cracks, double t_max, bool two_d,
+                       double scale) {
   auto pd = crack_geometry(cracks, t_max, two_d, scale);
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(pd);
@@ -135,4 +136,4 @@ CrackCounts add_cracks(vtkRenderer* ren, const std::vector<Crack>& cracks, doubl
   return count_cracks(cracks, t_max);
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -27,7 +27,7 @@ vtkSmartPointer<vtkPolyData> crack_geometry(const std::vector<Crack>& cracks, do
                                             bool two_d, double scale = 1.0);
 
 // Adds the crack geometry as one opaque actor. Returns the counts drawn.
-CrackCounts add_cracks(vtkRenderer* ren, const std::vector<Crack>& cracks, double t_max,
-                       bool two_d, double scale = 1.0);
+CrackCounts add_cracks(vtkRenderer* ren, const std::vector<Crack>& cracks, double t_max, bool two_d,
+                       double scale = 1.0);
 
-}  // namespace rl::render
+} // namespace rl::render

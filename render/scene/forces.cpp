@@ -33,7 +33,7 @@ ForceChainStats add_force_chains(vtkRenderer* ren, vtkPolyData* contacts, double
   st.max_abs = max_abs_normal_force(contacts);
   const double scale = force_scale > 0 ? force_scale : st.max_abs;
   if (!f || !(scale > 0)) return st;
-  constexpr int classes = 6;  // line width is per actor: a few width classes look continuous
+  constexpr int classes = 6; // line width is per actor: a few width classes look continuous
   // key: class * 2 + (tension ? 1 : 0)
   std::map<int, vtkSmartPointer<vtkCellArray>> lines;
   vtkIdType n_cells = contacts->GetNumberOfCells();
@@ -45,7 +45,7 @@ ForceChainStats add_force_chains(vtkRenderer* ren, vtkPolyData* contacts, double
     contacts->GetCellPoints(c, ids);
     if (ids->GetNumberOfIds() != 2) continue;
     const int cls = std::min(classes - 1, static_cast<int>(rel * classes));
-    const bool tension = fn < 0;  // OUTPUTS.md: compression positive
+    const bool tension = fn < 0; // OUTPUTS.md: compression positive
     auto& ca = lines[cls * 2 + (tension ? 1 : 0)];
     if (!ca) ca = vtkSmartPointer<vtkCellArray>::New();
     ca->InsertNextCell(ids);
@@ -74,4 +74,4 @@ ForceChainStats add_force_chains(vtkRenderer* ren, vtkPolyData* contacts, double
   return st;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -10,8 +10,8 @@ class vtkRenderer;
 namespace rl::render {
 
 struct ForceChainStats {
-  std::size_t compression = 0, tension = 0;  // contacts drawn
-  double max_abs = 0.0;                       // N, over all contacts of the snapshot
+  std::size_t compression = 0, tension = 0; // contacts drawn
+  double max_abs = 0.0;                     // N, over all contacts of the snapshot
 };
 
 // |normal_force| at or above `min_fraction` × `force_scale` is drawn; widths go from 1 to
@@ -22,4 +22,4 @@ ForceChainStats add_force_chains(vtkRenderer* ren, vtkPolyData* contacts, double
 // Largest |normal_force| in a contact snapshot.
 double max_abs_normal_force(vtkPolyData* contacts);
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -18,7 +18,7 @@ int font_px(int window_height, double fraction) {
   return std::max(10, static_cast<int>(window_height * fraction));
 }
 
-}  // namespace
+} // namespace
 
 void apply_font(vtkTextProperty* t, bool bold) {
   // VTK's built-in Arial has no Greek (ε, σ) or µ; DejaVu Sans (fonts-dejavu-core) has.
@@ -44,7 +44,7 @@ void style(vtkTextProperty* t, int size, const Rgb& c, bool bold) {
   t->SetShadow(false);
 }
 
-}  // namespace
+} // namespace
 
 void add_title(vtkRenderer* ren, const std::string& text, int h) {
   auto t = vtkSmartPointer<vtkTextActor>::New();
@@ -60,8 +60,9 @@ void add_caption(vtkRenderer* ren, const std::string& text, int h) {
   auto t = vtkSmartPointer<vtkTextActor>::New();
   t->SetInput(text.c_str());
   style(t->GetTextProperty(), font_px(h, 0.022), palette::text, false);
+  t->GetTextProperty()->SetVerticalJustificationToTop();
   t->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-  t->SetPosition(0.03, 0.03);
+  t->SetPosition(0.03, 0.985);
   ren->AddActor2D(t);
 }
 
@@ -93,14 +94,13 @@ void add_colour_bar(vtkRenderer* ren, vtkLookupTable* lut, const std::string& qu
   ren->AddActor2D(bar);
 }
 
-void add_legend(vtkRenderer* ren, const std::vector<std::pair<Rgb, std::string>>& entries,
-                int h) {
+void add_legend(vtkRenderer* ren, const std::vector<std::pair<Rgb, std::string>>& entries, int h) {
   const double step = 0.045;
   double y = 0.92;
   for (const auto& [rgb, label] : entries) {
     auto t = vtkSmartPointer<vtkTextActor>::New();
     t->SetInput(label.c_str());
-    style(t->GetTextProperty(), font_px(h, 0.026), rgb, true);
+    style(t->GetTextProperty(), font_px(h, 0.024), rgb, true);
     t->GetTextProperty()->SetVerticalJustificationToTop();
     t->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     t->SetPosition(0.04, y);
@@ -109,4 +109,4 @@ void add_legend(vtkRenderer* ren, const std::vector<std::pair<Rgb, std::string>>
   }
 }
 
-}  // namespace rl::render
+} // namespace rl::render

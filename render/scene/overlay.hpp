@@ -28,7 +28,7 @@ void add_colour_bar(vtkRenderer* ren, vtkLookupTable* lut, const std::string& qu
 void add_legend(vtkRenderer* ren, const std::vector<std::pair<Rgb, std::string>>& entries,
                 int window_height);
 
-// Small caption at the bottom left of a viewport ("central section, y = 0").
+// Small caption at the top left of a viewport ("central section, y = 0").
 void add_caption(vtkRenderer* ren, const std::string& text, int window_height);
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -65,7 +65,7 @@ std::vector<double> displacement_values(vtkUnstructuredGrid* grid, Component c,
   if (!u || u->GetNumberOfComponents() != 3)
     throw std::runtime_error(where + ": point data has no 3-component array 'displacement'");
   const vtkIdType n = grid->GetNumberOfPoints();
-  std::vector<double> ref_u;  // per particle of `grid`
+  std::vector<double> ref_u; // per particle of `grid`
   if (reference) {
     auto* ru = reference->GetPointData()->GetArray("displacement");
     auto* rid = reference->GetPointData()->GetArray("id");
@@ -81,7 +81,8 @@ std::vector<double> displacement_values(vtkUnstructuredGrid* grid, Component c,
     for (vtkIdType i = 0; i < n; ++i) {
       auto it = index.find(static_cast<long long>(id->GetComponent(i, 0)));
       if (it == index.end()) continue;
-      for (int k = 0; k < 3; ++k) ref_u[3 * i + k] = ru->GetComponent(it->second, k);
+      for (int k = 0; k < 3; ++k)
+        ref_u[3 * i + k] = ru->GetComponent(it->second, k);
     }
   }
   std::vector<double> out(static_cast<std::size_t>(n));
@@ -89,7 +90,8 @@ std::vector<double> displacement_values(vtkUnstructuredGrid* grid, Component c,
     double d[3];
     u->GetTuple(i, d);
     if (!ref_u.empty())
-      for (int k = 0; k < 3; ++k) d[k] -= ref_u[3 * i + k];
+      for (int k = 0; k < 3; ++k)
+        d[k] -= ref_u[3 * i + k];
     switch (c) {
     case Component::Magnitude:
       out[i] = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -116,7 +118,9 @@ void colour_by(SphereSet& set, const std::vector<double>& values, vtkLookupTable
   }
 }
 
-void colour_all(SphereSet& set, const Rgb& rgb) { set.rgb.assign(set.size(), rgb); }
+void colour_all(SphereSet& set, const Rgb& rgb) {
+  set.rgb.assign(set.size(), rgb);
+}
 
 SphereSet cut_behind(const SphereSet& set, const Vec3d& p, const Vec3d& dir) {
   SphereSet out;
@@ -134,9 +138,8 @@ SphereSet cut_behind(const SphereSet& set, const Vec3d& p, const Vec3d& dir) {
 std::size_t add_spheres(vtkRenderer* ren, const SphereSet& set, const ViewMapping& view,
                         const SphereStyle& style) {
   if (set.size() == 0) return 0;
-  const std::vector<char> keep = style.cull
-                                     ? visible_spheres(set.xyz, set.r, view)
-                                     : std::vector<char>(set.size(), 1);
+  const std::vector<char> keep =
+      style.cull ? visible_spheres(set.xyz, set.r, view) : std::vector<char>(set.size(), 1);
   // Group by diameter in half-pixel classes: GL point size is a per-draw state.
   const double ppu = view.pixels_per_unit();
   std::map<int, std::vector<std::size_t>> classes;
@@ -194,4 +197,4 @@ std::size_t add_spheres(vtkRenderer* ren, const SphereSet& set, const ViewMappin
   return drawn;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -14,7 +14,7 @@ class vtkLookupTable;
 namespace rl::render {
 
 struct SphereSet {
-  std::vector<double> xyz;  // 3 per sphere
+  std::vector<double> xyz; // 3 per sphere
   std::vector<double> r;
   std::vector<Rgb> rgb;
   std::size_t size() const { return r.size(); }
@@ -24,8 +24,8 @@ struct SphereSet {
 SphereSet spheres_of(vtkUnstructuredGrid* grid);
 
 enum class Component { Magnitude, X, Y, Z };
-Component parse_component(const std::string& name);  // "mag", "x", "y", "z"
-const char* component_label(Component c);            // "|u|", "u_x", ...
+Component parse_component(const std::string& name); // "mag", "x", "y", "z"
+const char* component_label(Component c);           // "|u|", "u_x", ...
 
 // Displacement per particle (`displacement` point array), minus the displacement of the same
 // particle id in `reference` when given (a later reference state: "strain interval" pictures).
@@ -54,4 +54,4 @@ struct SphereStyle {
 std::size_t add_spheres(vtkRenderer* ren, const SphereSet& set, const ViewMapping& view,
                         const SphereStyle& style = {});
 
-}  // namespace rl::render
+} // namespace rl::render

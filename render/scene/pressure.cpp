@@ -22,7 +22,7 @@ vtkIdType first_poly_id(vtkPolyData* pd) {
   return pd->GetNumberOfVerts() + pd->GetNumberOfLines();
 }
 
-}  // namespace
+} // namespace
 
 std::pair<double, double> pressure_range(vtkPolyData* fluid) {
   auto* p = fluid->GetCellData()->GetArray("pressure");
@@ -58,7 +58,7 @@ void add_fluid(vtkRenderer* ren, vtkPolyData* fluid, vtkLookupTable* lut,
     mapper->SetScalarModeToUseCellData();
     auto actor = vtkSmartPointer<vtkActor>::New();
     actor->SetMapper(mapper);
-    actor->GetProperty()->LightingOff();  // flat map colours: read against the colour bar
+    actor->GetProperty()->LightingOff(); // flat map colours: read against the colour bar
     ren->AddActor(actor);
   }
   if (fluid->GetNumberOfLines() > 0) {
@@ -101,4 +101,4 @@ void add_fluid(vtkRenderer* ren, vtkPolyData* fluid, vtkLookupTable* lut,
   }
 }
 
-}  // namespace rl::render
+} // namespace rl::render

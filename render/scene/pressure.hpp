@@ -19,4 +19,4 @@ std::pair<double, double> pressure_range(vtkPolyData* fluid);
 void add_fluid(vtkRenderer* ren, vtkPolyData* fluid, vtkLookupTable* lut,
                const std::optional<Borehole>& borehole);
 
-}  // namespace rl::render
+} // namespace rl::render

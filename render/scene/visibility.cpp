@@ -6,8 +6,8 @@
 
 namespace rl::render {
 namespace {
-constexpr float kMargin = 0.25f;  // pixels: projection round-off between this pass and GL
-}  // namespace
+constexpr float kMargin = 0.25f; // pixels: projection round-off between this pass and GL
+} // namespace
 
 double point_diameter_px(double r, double ppu) {
   return 0.5 * std::max(2.0, std::round(4.0 * r * ppu));
@@ -26,8 +26,8 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
   for (std::size_t i = 0; i < n; ++i) {
     const double d[3] = {xyz[3 * i] - v.focal[0], xyz[3 * i + 1] - v.focal[1],
                          xyz[3 * i + 2] - v.focal[2]};
-    sx[i] = static_cast<float>(0.5 * W + ppu * (d[0] * B.right[0] + d[1] * B.right[1] +
-                                                d[2] * B.right[2]));
+    sx[i] = static_cast<float>(0.5 * W +
+                               ppu * (d[0] * B.right[0] + d[1] * B.right[1] + d[2] * B.right[2]));
     sy[i] = static_cast<float>(0.5 * H + ppu * (d[0] * B.up[0] + d[1] * B.up[1] + d[2] * B.up[2]));
     sd[i] = static_cast<float>(d[0] * B.dir[0] + d[1] * B.dir[1] + d[2] * B.dir[2]);
     sr[i] = static_cast<float>(0.5 * point_diameter_px(r[i], ppu));
@@ -39,12 +39,13 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
   // Pass 1: front-surface depth of the shrunk discs (pixel centres at +0.5).
   for (std::size_t i = 0; i < n; ++i) {
     const float R = sr[i] - kMargin;
-    if (R <= 0.5f) continue;  // too small to hide anything reliably
+    if (R <= 0.5f) continue; // too small to hide anything reliably
     const int x0 = std::max(0, static_cast<int>(std::floor(sx[i] - R)));
     const int x1 = std::min(W - 1, static_cast<int>(std::ceil(sx[i] + R)));
     const int y0 = std::max(0, static_cast<int>(std::floor(sy[i] - R)));
     const int y1 = std::min(H - 1, static_cast<int>(std::ceil(sy[i] + R)));
-    const float R2 = R * R, rw = sr[i] * inv_ppu;  // full radius in world units for the depth
+    // Depth of the sphere surface at pixel distance² q: z = d - sqrt(rw² - q / ppu²).
+    const float R2 = R * R, rw = sr[i] * inv_ppu, rw2 = rw * rw, k = inv_ppu * inv_ppu;
     for (int y = y0; y <= y1; ++y) {
       const float dy = y + 0.5f - sy[i];
       float* row = &zbuf[static_cast<std::size_t>(y) * W];
@@ -52,8 +53,7 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
         const float dx = x + 0.5f - sx[i];
         const float q = dx * dx + dy * dy;
         if (q > R2) continue;
-        const float rho = std::sqrt(q) * inv_ppu;
-        const float z = sd[i] - std::sqrt(std::max(0.0f, rw * rw - rho * rho));
+        const float z = sd[i] - std::sqrt(rw2 - q * k);
         if (z < row[x]) row[x] = z;
       }
     }
@@ -66,8 +66,8 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
     const int x1 = std::min(W - 1, static_cast<int>(std::ceil(sx[i] + R)));
     const int y0 = std::max(0, static_cast<int>(std::floor(sy[i] - R)));
     const int y1 = std::min(H - 1, static_cast<int>(std::ceil(sy[i] + R)));
-    if (x0 > x1 || y0 > y1) continue;  // off screen
-    const float R2 = R * R, rw = sr[i] * inv_ppu;
+    if (x0 > x1 || y0 > y1) continue; // off screen
+    const float R2 = R * R, rw = sr[i] * inv_ppu, rw2 = rw * rw, k = inv_ppu * inv_ppu;
     bool seen = false;
     for (int y = y0; y <= y1 && !seen; ++y) {
       const float dy = y + 0.5f - sy[i];
@@ -76,8 +76,8 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
         const float dx = x + 0.5f - sx[i];
         const float q = dx * dx + dy * dy;
         if (q > R2) continue;
-        const float rho = std::min(std::sqrt(q) * inv_ppu, rw);
-        const float z = sd[i] - std::sqrt(std::max(0.0f, rw * rw - rho * rho));
+        // Outside the true rim (the grown margin) the nearest point is the rim itself.
+        const float z = sd[i] - std::sqrt(std::max(0.0f, rw2 - q * k));
         if (z <= row[x] + 1e-6f * (std::abs(row[x]) + rw)) {
           seen = true;
           break;
@@ -89,4 +89,4 @@ std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vec
   return vis;
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -19,8 +19,8 @@ namespace rl::render {
 struct ViewMapping {
   ViewBasis basis;
   Vec3d focal{};
-  double parallel_scale = 1.0;  // half visible height, world units
-  int width = 0, height = 0;    // viewport pixels
+  double parallel_scale = 1.0; // half visible height, world units
+  int width = 0, height = 0;   // viewport pixels
   double pixels_per_unit() const { return 0.5 * height / parallel_scale; }
 };
 
@@ -31,4 +31,4 @@ double point_diameter_px(double r, double pixels_per_unit);
 std::vector<char> visible_spheres(const std::vector<double>& xyz, const std::vector<double>& r,
                                   const ViewMapping& view);
 
-}  // namespace rl::render
+} // namespace rl::render

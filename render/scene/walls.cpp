@@ -33,7 +33,7 @@ Vec3 at(const Vec3& p, const Vec3& a, double s, const Vec3& b, double t) {
   return {p[0] + s * a[0] + t * b[0], p[1] + s * a[1] + t * b[1], p[2] + s * a[2] + t * b[2]};
 }
 
-}  // namespace
+} // namespace
 
 vtkSmartPointer<vtkPolyData> wall_geometry(const std::vector<Wall>& walls, const double bd[6]) {
   auto pts = vtkSmartPointer<vtkPoints>::New();
@@ -133,11 +133,12 @@ void grow_bounds_by_walls(const std::vector<Wall>& walls, double b[6]) {
     }
   };
   for (const auto& w : walls) {
-    if (w.type == Wall::Type::Plane) continue;  // infinite: would swallow the specimen
+    if (w.type == Wall::Type::Plane) continue; // infinite: would swallow the specimen
     if (w.type == Wall::Type::Rectangle) {
       const Vec3 u = unit(w.u), v = unit(w.v);
       for (int s : {-1, 1})
-        for (int t : {-1, 1}) grow(at(w.point, u, s * w.half_extent[0], v, t * w.half_extent[1]));
+        for (int t : {-1, 1})
+          grow(at(w.point, u, s * w.half_extent[0], v, t * w.half_extent[1]));
     } else if (w.type == Wall::Type::Cylinder) {
       const Vec3 ax = unit(w.axis);
       Vec3 a, bb;
@@ -152,9 +153,10 @@ void grow_bounds_by_walls(const std::vector<Wall>& walls, double b[6]) {
       Vec3 a, bb;
       perpendicular(unit(w.normal), a, bb);
       for (int s : {-1, 1})
-        for (int t : {-1, 1}) grow(at(w.point, a, s * w.radius, bb, t * w.radius));
+        for (int t : {-1, 1})
+          grow(at(w.point, a, s * w.radius, bb, t * w.radius));
     }
   }
 }
 
-}  // namespace rl::render
+} // namespace rl::render

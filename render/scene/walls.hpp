@@ -21,4 +21,4 @@ void add_walls(vtkRenderer* ren, const std::vector<Wall>& walls, const double bo
 // Bounds of the particles grown to include the finite walls (for camera fitting).
 void grow_bounds_by_walls(const std::vector<Wall>& walls, double bounds[6]);
 
-}  // namespace rl::render
+} // namespace rl::render

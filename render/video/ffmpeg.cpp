@@ -21,7 +21,7 @@ std::string tail_of(const std::string& path, std::size_t max_chars) {
   return s.size() > max_chars ? s.substr(s.size() - max_chars) : s;
 }
 
-}  // namespace
+} // namespace
 
 void encode_mp4(const std::string& pattern, const std::string& mp4, const VideoOptions& opt) {
   if (opt.fps < 1 || opt.fps > 240)
@@ -30,31 +30,17 @@ void encode_mp4(const std::string& pattern, const std::string& mp4, const VideoO
   if (!parent.empty()) std::filesystem::create_directories(parent);
   const std::string log = mp4 + ".log";
   // fork/exec rather than system(): no shell, so paths with spaces or quotes need no escaping.
-  std::vector<std::string> args = {opt.ffmpeg,
-                                   "-y",
-                                   "-loglevel",
-                                   "error",
-                                   "-framerate",
-                                   std::to_string(opt.fps),
-                                   "-start_number",
-                                   "0",
-                                   "-i",
-                                   pattern,
-                                   "-vf",
-                                   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                   "-c:v",
-                                   "libx264",
-                                   "-preset",
-                                   "veryfast",
-                                   "-crf",
-                                   std::to_string(opt.crf),
-                                   "-pix_fmt",
-                                   "yuv420p",
-                                   "-movflags",
-                                   "+faststart",
-                                   mp4};
+  std::vector<std::string> args = {opt.ffmpeg,      "-y",         "-loglevel",
+                                   "error",         "-framerate", std::to_string(opt.fps),
+                                   "-start_number", "0",          "-i",
+                                   pattern,         "-vf",        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                   "-c:v",          "libx264",    "-preset",
+                                   "veryfast",      "-crf",       std::to_string(opt.crf),
+                                   "-pix_fmt",      "yuv420p",    "-movflags",
+                                   "+faststart",    mp4};
   std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
+  for (auto& a : args)
+    argv.push_back(a.data());
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("video: fork failed: ") + strerror(errno));
@@ -78,4 +64,4 @@ void encode_mp4(const std::string& pattern, const std::string& mp4, const VideoO
   std::filesystem::remove(log);
 }
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -7,8 +7,8 @@ namespace rl::render {
 
 struct VideoOptions {
   int fps = 10;
-  int crf = 20;                        // x264 quality: lower is better, 18–23 is visually clean
-  std::string ffmpeg = "ffmpeg";       // binary, looked up in PATH
+  int crf = 20;                  // x264 quality: lower is better, 18–23 is visually clean
+  std::string ffmpeg = "ffmpeg"; // binary, looked up in PATH
 };
 
 // `pattern` is a printf pattern of the frames, e.g. "/out/displacement_%06d.png", numbered from 0.
@@ -16,4 +16,4 @@ struct VideoOptions {
 // sizes are padded to even (yuv420p needs it).
 void encode_mp4(const std::string& pattern, const std::string& mp4, const VideoOptions& opt = {});
 
-}  // namespace rl::render
+} // namespace rl::render

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <gtest/gtest.h>
 #include <thread>
 
@@ -18,6 +19,7 @@ namespace {
 
 struct Timing {
   double mean = 0, best = 1e9;
+  double cpu = 0; // process CPU seconds per frame, all threads (llvmpipe's too): load-independent
   std::size_t drawn = 0, particles = 0;
 };
 
@@ -28,32 +30,37 @@ Timing time_frames(const Fixture& fx, bool section, int frames) {
   o.section = section;
   o.range = std::make_pair(0.0, 2e-4);
   FrameRenderer fr(o);
-  fr.render_snapshot(fx.vtu.back(), fx.dir + "/render/warmup.png");  // context + shader compile
+  fr.render_snapshot(fx.vtu.back(), fx.dir + "/render/warmup.png"); // context + shader compile
   Timing t;
   double total = 0;
+  const std::clock_t c0 = std::clock();
   for (int i = 0; i < frames; ++i) {
-    const FrameInfo info =
-        fr.render_snapshot(fx.vtu[static_cast<std::size_t>(i) % fx.vtu.size()],
-                           fx.dir + "/render/f" + std::to_string(i) + ".png");
+    const FrameInfo info = fr.render_snapshot(fx.vtu[static_cast<std::size_t>(i) % fx.vtu.size()],
+                                              fx.dir + "/render/f" + std::to_string(i) + ".png");
     total += info.seconds;
     t.best = std::min(t.best, info.seconds);
     t.drawn = info.spheres_drawn;
     t.particles = info.particles;
   }
   t.mean = total / frames;
+  t.cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / frames;
   return t;
 }
 
 void report(const char* what, const Timing& t) {
-  std::printf("[bench_render] %-34s %7zu spheres (%6zu drawn): %.3f s/frame mean, %.3f best, "
-              "%.1f fps (%u hw threads)\n",
-              what, t.particles, t.drawn, t.mean, t.best, 1.0 / t.mean,
-              std::thread::hardware_concurrency());
-  ::testing::Test::RecordProperty(std::string(what) + "_seconds_per_frame",
-                                  std::to_string(t.mean));
+  double load = -1;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = -1;
+    std::fclose(f);
+  }
+  std::printf("[bench_render] %-32s %6zu spheres (%5zu drawn): %.3f s/frame mean, %.3f best, "
+              "%.1f fps; CPU %.3f s/frame (%u hw threads, load %.1f)\n",
+              what, t.particles, t.drawn, t.mean, t.best, 1.0 / t.mean, t.cpu,
+              std::thread::hardware_concurrency(), load);
+  ::testing::Test::RecordProperty(std::string(what) + "_seconds_per_frame", std::to_string(t.mean));
 }
 
-}  // namespace
+} // namespace
 
 TEST(RenderBenchExtended, Spheres20kAt720p) {
   unsetenv("DISPLAY");

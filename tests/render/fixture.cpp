@@ -43,7 +43,7 @@ vtkSmartPointer<vtkDoubleArray> vec3_array(const char* name, vtkIdType n) {
   return a;
 }
 
-}  // namespace
+} // namespace
 
 std::string scratch_dir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("rocklab_render_test_" + name);
@@ -56,7 +56,7 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
   Fixture fx;
   fx.dir = scratch_dir(name);
   fs::create_directories(fx.dir + "/snapshots");
-  const double r = o.radius, s = 2.0 * r;  // lattice spacing: touching spheres
+  const double r = o.radius, s = 2.0 * r; // lattice spacing: touching spheres
   // Specimen: cylinder with H = 2D (3D) or a square plate (2D), sized for ~target particles.
   std::vector<std::array<double, 3>> pos;
   std::mt19937 rng(7);
@@ -136,10 +136,11 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
     auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
     grid->SetPoints(pts);
     grid->Allocate(n);
-    for (vtkIdType i = 0; i < n; ++i) grid->InsertNextCell(VTK_VERTEX, 1, &i);
+    for (vtkIdType i = 0; i < n; ++i)
+      grid->InsertNextCell(VTK_VERTEX, 1, &i);
     auto* pd = grid->GetPointData();
-    for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{id, rad, mat, vel, ang, disp,
-                                                                 force, coord})
+    for (vtkDataArray* a :
+         std::initializer_list<vtkDataArray*>{id, rad, mat, vel, ang, disp, force, coord})
       pd->AddArray(a);
     auto t = vtkSmartPointer<vtkDoubleArray>::New();
     t->SetName("TIME");
@@ -169,7 +170,8 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
         for (vtkIdType j = i + 1; j < std::min(n, i + 40); ++j) {
           double d2 = 0;
           for (int k = 0; k < 3; ++k) {
-            const double d = pos[static_cast<std::size_t>(i)][k] - pos[static_cast<std::size_t>(j)][k];
+            const double d =
+                pos[static_cast<std::size_t>(i)][k] - pos[static_cast<std::size_t>(j)][k];
             d2 += d * d;
           }
           if (d2 > 1.1 * s * 1.1 * s) continue;
@@ -269,8 +271,8 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
     for (int i = 0; i < k; ++i) {
       const double a = 2.0 * M_PI * i / k;
       const double rr = 0.35 * fx.width * ((i % 5) + 1) / 5.0;
-      const double x = rr * std::cos(a), y = o.two_d ? 0.3 * fx.height * std::sin(a)
-                                                      : rr * std::sin(a);
+      const double x = rr * std::cos(a),
+                   y = o.two_d ? 0.3 * fx.height * std::sin(a) : rr * std::sin(a);
       const double z = o.two_d ? 0.0 : 0.5 * fx.height + 0.1 * fx.height * std::sin(3 * a);
       const double t = 1e-3 * (o.snapshots - 1) * i / k;
       const bool shear = o.shear_only || (!o.tensile_only && i % 2 == 1);
@@ -285,19 +287,20 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
   }
   if (o.walls || o.fluid) {
     std::ofstream j(fx.dir + "/summary.json");
-    j << "{\n  \"status\": \"ok\",\n  \"scenario\": {\"type\": \"" << (o.two_d ? "hydraulic" : "ucs")
-      << "\"},\n  \"walls\": [\n";
+    j << "{\n  \"status\": \"ok\",\n  \"scenario\": {\"type\": \""
+      << (o.two_d ? "hydraulic" : "ucs") << "\"},\n  \"walls\": [\n";
     if (o.walls && !o.two_d) {
       const double h = 0.6 * fx.width;
       j << "    {\"type\": \"rectangle\", \"name\": \"bottom\", \"point\": [0, 0, 0], "
         << "\"normal\": [0, 0, 1], \"u\": [1, 0, 0], \"v\": [0, 1, 0], \"half_extent\": [" << h
         << ", " << h << "]},\n"
         << "    {\"type\": \"rectangle\", \"name\": \"top\", \"point\": [0, 0, " << fx.height
-        << "], \"normal\": [0, 0, -1], \"u\": [1, 0, 0], \"v\": [0, 1, 0], \"half_extent\": ["
-        << h << ", " << h << "]}\n";
+        << "], \"normal\": [0, 0, -1], \"u\": [1, 0, 0], \"v\": [0, 1, 0], \"half_extent\": [" << h
+        << ", " << h << "]}\n";
     }
     j << "  ]";
-    if (o.fluid) j << ",\n  \"borehole\": {\"center\": [0, 0, 0], \"radius\": " << 0.05 * fx.width << "}";
+    if (o.fluid)
+      j << ",\n  \"borehole\": {\"center\": [0, 0, 0], \"radius\": " << 0.05 * fx.width << "}";
     j << "\n}\n";
   }
   if (o.history) {
@@ -307,11 +310,11 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
     for (int i = 0; i <= 50; ++i) {
       const double t = 1e-3 * (o.snapshots - 1) * i / 50.0, e = 0.01 * i / 50.0;
       const double sig = 1e8 * e / 0.005 * std::exp(1.0 - e / 0.005);
-      h << i * 10 << "," << t << "," << 0.1 * i << "," << 0.05 * i * i << "," << 2.0 * i << ","
-        << e << "," << sig << "," << i * i / 20 << "," << 1e6 * (5 + i % 7) << "\n";
+      h << i * 10 << "," << t << "," << 0.1 * i << "," << 0.05 * i * i << "," << 2.0 * i << "," << e
+        << "," << sig << "," << i * i / 20 << "," << 1e6 * (5 + i % 7) << "\n";
     }
   }
   return fx;
 }
 
-}  // namespace rl::render::test
+} // namespace rl::render::test

@@ -45,4 +45,4 @@ Image load_png(const std::string& path) {
   return out;
 }
 
-}  // namespace rl::render::test
+} // namespace rl::render::test

@@ -82,5 +82,5 @@ TEST(RenderBackend, TwoContextsInTurn) {
 
 TEST(RenderBackend, ConstructingAFrameRendererCreatesNoContext) {
   FrameRenderer fr(FrameOptions{});
-  EXPECT_EQ(fr.backend(), Backend::Auto);  // no GL context until a picture is asked for
+  EXPECT_EQ(fr.backend(), Backend::Auto); // no GL context until a picture is asked for
 }

@@ -17,11 +17,12 @@ void run_cli(std::vector<std::string> args) {
   app.require_subcommand(1);
   rl::cli::register_render(app);
   std::vector<const char*> argv{"rocklab"};
-  for (auto& a : args) argv.push_back(a.c_str());
+  for (auto& a : args)
+    argv.push_back(a.c_str());
   app.parse(static_cast<int>(argv.size()), argv.data());
 }
 
-}  // namespace
+} // namespace
 
 TEST(RenderCli, RendersCrackFramesIntoOut) {
   unsetenv("DISPLAY");
@@ -29,8 +30,8 @@ TEST(RenderCli, RendersCrackFramesIntoOut) {
   fo.target_particles = 500;
   const Fixture fx = write_fixture("cli", fo);
   const std::string out = fx.dir + "/pics";
-  run_cli({"render", fx.dir, "--field", "cracks", "--size", "480x270", "--out", out,
-           "--no-plots", "--quiet"});
+  run_cli({"render", fx.dir, "--field", "cracks", "--size", "480x270", "--out", out, "--no-plots",
+           "--quiet"});
   for (int i = 0; i < 3; ++i) {
     const std::string f = out + "/cracks_00000" + std::to_string(i) + ".png";
     ASSERT_TRUE(std::filesystem::exists(f)) << f;
@@ -57,6 +58,7 @@ TEST(RenderCli, BadInputIsNamed) {
   EXPECT_NE(message({"render", fx.dir, "--size", "big"}).find("--size 'big'"), std::string::npos);
   EXPECT_NE(message({"render", fx.dir + "/missing"}).find("missing: not a directory"),
             std::string::npos);
-  EXPECT_NE(message({"render", fx.dir, "--field", "pressure", "--no-plots"}).find("fluid_000000.vtp"),
-            std::string::npos);
+  EXPECT_NE(
+      message({"render", fx.dir, "--field", "pressure", "--no-plots"}).find("fluid_000000.vtp"),
+      std::string::npos);
 }

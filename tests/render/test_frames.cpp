@@ -14,9 +14,11 @@ using namespace rl::render::test;
 namespace {
 
 constexpr int kW = 800, kH = 450;
-// The views occupy x < 0.84 W below the title strip (top 8 %); the side panel holds the legend,
-// whose text uses the category colours, so colour counts stay inside the views.
-constexpr int kViewX1 = static_cast<int>(0.84 * kW) - 2;
+// The views occupy at least x < 0.78 W below the title strip (top 8 %); the side panel holds the
+// legend, whose text uses the category colours, so colour counts stay inside the views.
+constexpr int kViewX1 = static_cast<int>(0.78 * kW) - 2;
+// Fields with a colour bar have a narrower panel: their view spans x < 0.86 W.
+constexpr int kBarViewCentre = static_cast<int>(0.86 * kW) / 2;
 constexpr int kViewY0 = static_cast<int>(0.08 * kH) + 2;
 
 FrameOptions options(Field f) {
@@ -32,7 +34,7 @@ protected:
   void SetUp() override { unsetenv("DISPLAY"); }
 };
 
-}  // namespace
+} // namespace
 
 TEST_F(Frames, DisplacementTopIsHighEndBottomIsLowEnd) {
   FixtureOptions fo;
@@ -47,14 +49,14 @@ TEST_F(Frames, DisplacementTopIsHighEndBottomIsLowEnd) {
   const FrameInfo info = fr.render_snapshot(fx.vtu.back(), png);
   EXPECT_EQ(info.particles, fx.particles);
   EXPECT_GT(info.spheres_drawn, 0u);
-  EXPECT_LT(info.spheres_drawn, fx.particles);  // occlusion culling dropped hidden spheres
+  EXPECT_LT(info.spheres_drawn, fx.particles); // occlusion culling dropped hidden spheres
   EXPECT_DOUBLE_EQ(info.range.first, 0.0);
   EXPECT_NEAR(info.range.second, fo.axial_displacement, 1e-12 + 0.06 * fo.axial_displacement);
   const Image img = load_png(png);
   ASSERT_EQ(img.width, kW);
   ASSERT_EQ(img.height, kH);
   // Find the specimen's vertical extent along the view's centre column.
-  const int cx = kViewX1 / 2;
+  const int cx = kBarViewCentre;
   int top = -1, bottom = -1;
   for (int y = kViewY0; y < kH; ++y) {
     const auto c = img.at(cx, y);
@@ -64,7 +66,7 @@ TEST_F(Frames, DisplacementTopIsHighEndBottomIsLowEnd) {
     }
   }
   ASSERT_GT(top, 0);
-  ASSERT_GT(bottom - top, kH / 2);  // the specimen fills most of the height
+  ASSERT_GT(bottom - top, kH / 2); // the specimen fills most of the height
   const int band = (bottom - top) / 12;
   // Top band (largest |u|): red end of the map; bottom band (|u| ~ 0): blue end.
   const int red_top = img.count(cx - 40, top, cx + 40, top + band, is_reddish);
@@ -84,10 +86,10 @@ TEST_F(Frames, DisplacementWithSectionHasTwoViews) {
   fr.render_snapshot(fx.vtu.back(), png);
   const Image img = load_png(png);
   // Both halves of the view area hold specimen pixels; between them is white.
-  const int half = kViewX1 / 2;
+  const int half = kBarViewCentre;
   auto coloured = [](int r, int g, int b) { return !is_white(r, g, b); };
   EXPECT_GT(img.count(0, kViewY0, half, kH, coloured), 5000);
-  EXPECT_GT(img.count(half, kViewY0, kViewX1, kH, coloured), 5000);
+  EXPECT_GT(img.count(half, kViewY0, 2 * kBarViewCentre, kH, coloured), 5000);
 }
 
 TEST_F(Frames, TensileOnlyCrackMapHasNoShearColour) {
@@ -128,8 +130,7 @@ TEST_F(Frames, CracksAppearOverTime) {
   // The first snapshot is at t = 0: only the crack broken at t = 0 exists.
   fr.render_snapshot(fx.vtu.front(), fx.dir + "/render/c0.png");
   fr.render_snapshot(fx.vtu.back(), fx.dir + "/render/c1.png");
-  const int early =
-      load_png(fx.dir + "/render/c0.png").count(0, kViewY0, kViewX1, kH, is_reddish);
+  const int early = load_png(fx.dir + "/render/c0.png").count(0, kViewY0, kViewX1, kH, is_reddish);
   const int late = load_png(fx.dir + "/render/c1.png").count(0, kViewY0, kViewX1, kH, is_reddish);
   EXPECT_GT(late, 10 * std::max(1, early));
 }
@@ -174,10 +175,10 @@ TEST_F(Frames, PressureHighAtTheBoreholeLowAtTheEdge) {
   const FrameInfo info = fr.render_snapshot(fx.vtu.back(), png);
   EXPECT_GT(info.range.second, 1e7);
   const Image img = load_png(png);
-  const int cx = kViewX1 / 2, cy = kViewY0 + (kH - kViewY0) / 2;
+  const int cx = kBarViewCentre, cy = kViewY0 + (kH - kViewY0) / 2;
   // Around the borehole (off its black outline): red; near the plate's corner: blue.
   EXPECT_GT(img.count(cx + 20, cy - 5, cx + 30, cy + 5, is_reddish), 50);
-  const int plate = static_cast<int>(0.45 * (kH - kViewY0));  // half the plate, in pixels (approx.)
+  const int plate = static_cast<int>(0.45 * (kH - kViewY0)); // half the plate, in pixels (approx.)
   EXPECT_GT(img.count(cx - plate + 2, cy - plate + 2, cx - plate + 12, cy - plate + 12, is_blueish),
             50);
 }

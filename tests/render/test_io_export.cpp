@@ -38,7 +38,7 @@ std::string message_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
-}  // namespace
+} // namespace
 
 TEST(RenderIO, PvdListsTheSnapshotsWithTimes) {
   FixtureOptions fo;
@@ -115,7 +115,7 @@ TEST(RenderIO, HistoryStateAnnotation) {
   ASSERT_TRUE(h.has_value());
   EXPECT_EQ(h->table.header[h->column_containing("strain")], "axial_strain");
   const std::string s = state_annotation(*h, fx.times.back());
-  EXPECT_NE(s.find("ε = 1 %"), std::string::npos) << s;  // final axial strain 0.01
+  EXPECT_NE(s.find("ε = 1 %"), std::string::npos) << s; // final axial strain 0.01
   EXPECT_NE(s.find("MPa"), std::string::npos) << s;
 }
 
@@ -131,7 +131,8 @@ TEST(RenderExport, CracksAndWallsReadBackInParaViewFormat) {
   for (std::size_t i = 0; i < snaps.size(); ++i) {
     auto pd = read_vtp(r.crack_vtp[i]);
     std::size_t expected = 0;
-    for (const auto& c : cracks) expected += c.time <= snaps[i].time ? 1 : 0;
+    for (const auto& c : cracks)
+      expected += c.time <= snaps[i].time ? 1 : 0;
     EXPECT_EQ(static_cast<std::size_t>(pd->GetNumberOfCells()), expected) << r.crack_vtp[i];
     for (const char* name : {"rgb", "mode", "family", "time", "radius"}) {
       auto* a = pd->GetCellData()->GetArray(name);
@@ -145,6 +146,6 @@ TEST(RenderExport, CracksAndWallsReadBackInParaViewFormat) {
   EXPECT_NEAR(series.back().time, snaps.back().time, 1e-12);
   EXPECT_EQ(std::filesystem::path(series.back().vtu), std::filesystem::path(r.crack_vtp.back()));
   auto walls = read_vtp(r.walls_vtp);
-  EXPECT_EQ(walls->GetNumberOfCells(), 2);  // two platens
+  EXPECT_EQ(walls->GetNumberOfCells(), 2); // two platens
   ASSERT_NE(walls->GetCellData()->GetArray("wall"), nullptr);
 }

@@ -22,11 +22,12 @@ std::string run(const std::string& cmd) {
   std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
   if (!p) return out;
   std::array<char, 256> buf;
-  while (fgets(buf.data(), buf.size(), p.get())) out += buf.data();
+  while (fgets(buf.data(), buf.size(), p.get()))
+    out += buf.data();
   return out;
 }
 
-}  // namespace
+} // namespace
 
 TEST(RenderSeries, VideoHasOneFramePerSnapshotAndTheFrameSize) {
   unsetenv("DISPLAY");
@@ -41,7 +42,8 @@ TEST(RenderSeries, VideoHasOneFramePerSnapshotAndTheFrameSize) {
   so.video_options.fps = 5;
   const SeriesResult r = render_series(fx.dir, so);
   ASSERT_EQ(r.frames.size(), 5u);
-  for (const auto& f : r.frames) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+  for (const auto& f : r.frames)
+    EXPECT_TRUE(std::filesystem::exists(f)) << f;
   // One range over the series: the last snapshot's maximum.
   EXPECT_DOUBLE_EQ(r.range.first, 0.0);
   EXPECT_NEAR(r.range.second, fo.axial_displacement, 0.06 * fo.axial_displacement);
@@ -53,7 +55,8 @@ TEST(RenderSeries, VideoHasOneFramePerSnapshotAndTheFrameSize) {
   EXPECT_EQ(probe, "h264,640,360,5/1,5\n");
   // Plots from history.csv: all four kinds exist for this fixture.
   ASSERT_EQ(r.plots.size(), 4u);
-  for (const auto& p : r.plots) EXPECT_TRUE(std::filesystem::exists(p)) << p;
+  for (const auto& p : r.plots)
+    EXPECT_TRUE(std::filesystem::exists(p)) << p;
   EXPECT_FALSE(r.exported.cracks_pvd.empty());
 }
 
@@ -71,5 +74,5 @@ TEST(RenderPlots, StressStrainCurveIsDrawnInTheFirstSeriesColour) {
   const int line = img.count(0, 0, img.width, img.height, [&](int r, int g, int b) {
     return std::abs(r - c[0]) < 30 && std::abs(g - c[1]) < 30 && std::abs(b - c[2]) < 30;
   });
-  EXPECT_GT(line, 400);  // a 2.5 px curve across most of the plot
+  EXPECT_GT(line, 400); // a 2.5 px curve across most of the plot
 }
