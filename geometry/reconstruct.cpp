@@ -30,25 +30,26 @@ FitQuality evaluate_fit(const ShModel& s, const TriMesh& mesh, const MassPropert
   q.dA = sm.area / mm.area - 1;
   const ShBasis b(s.degree);
   double sum = 0, wsum = 0, mx = 0;
-  if (s.kind == ShKind::Radial) {
-    // Odd grid size: nodes differ from the (even) fitting grids.
-    const SphereGrid g(91, 182);
-    const std::vector<double> r = cast_radii(rc, Eigen::Vector3d::Zero(), g);
-    for (std::size_t i = 0; i < g.size(); ++i) {
+  double dsum = 0;
+  // Odd grid size: nodes differ from the (even) fitting grids.
+  const SphereGrid g(91, 182);
+  std::vector<double> r;
+  if (s.kind == ShKind::Radial) r = cast_radii(rc, Eigen::Vector3d::Zero(), g);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d p = s.point(b, g.theta(i), g.phi(i));
+    const double d2 = rc.squared_distance(p);
+    dsum += g.weight(i) * d2;
+    wsum += g.weight(i);
+    if (s.kind == ShKind::Radial) {
       const double e = s.radius(b, g.cos_theta(i), g.sin_theta(i), g.phi(i)) - r[i];
       sum += g.weight(i) * e * e;
-      wsum += g.weight(i);
       mx = std::max(mx, std::abs(e));
-    }
-  } else {
-    const SphereGrid g(91, 182);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      const double e2 = rc.squared_distance(s.point(b, g.theta(i), g.phi(i)));
-      sum += g.weight(i) * e2;
-      wsum += g.weight(i);
-      mx = std::max(mx, std::sqrt(e2));
+    } else {
+      sum += g.weight(i) * d2;
+      mx = std::max(mx, std::sqrt(d2));
     }
   }
+  q.rms_distance_rel = std::sqrt(dsum / wsum) / std::cbrt(mm.volume);
   (void)mesh;
   q.rms = std::sqrt(sum / wsum);
   q.max = mx;

@@ -19,10 +19,11 @@ namespace rl::geom {
 struct FitQuality {
   std::string method;
   double volume = 0, area = 0;
-  double dV = 0, dA = 0;   // relative to the mesh
-  double rms = 0, max = 0; // radial error (radial fits) or surface distance (Cartesian), m
-  double rms_rel = 0;      // rms / V^(1/3)
-  double seconds = 0;      // fit time (ray casting + solve/projection)
+  double dV = 0, dA = 0;       // relative to the mesh
+  double rms = 0, max = 0;     // radial error (radial fits) or surface distance (Cartesian), m
+  double rms_rel = 0;          // rms / V^(1/3)
+  double rms_distance_rel = 0; // RMS distance SH surface -> mesh (solid-angle weighted) / V^(1/3)
+  double seconds = 0;          // fit time (ray casting + solve/projection)
 };
 
 struct ReconstructOptions {

@@ -63,15 +63,22 @@ void run_reconstruct(const std::string& mesh, int degree, double scale, bool str
     for (auto it = blk.begin(); it != blk.end(); ++it)
       rep[it.key()] = it.value();
     geom::write_json(rep, (std::filesystem::path(out) / "report.json").string());
-    std::printf("%s: %s; %zu of %zu rays hit more than once (%s)\n", mesh.c_str(),
-                r.mesh_report.summary().c_str(), r.star.multi_hit_rays, r.star.rays,
-                r.star.star_shaped ? "star-shaped" : "not star-shaped");
-    std::printf("degree %d %s: dV %+.4f%%  dA %+.3f%%  RMS %.3e of V^(1/3)\n", degree,
-                r.quality.method.c_str(), 100 * r.quality.dV, 100 * r.quality.dA,
-                r.quality.rms_rel);
+    std::printf(
+        "%s\nstar-shape test: %zu of %zu rays (%.4f%% of the solid angle) cross more than once, "
+        "folds up to %.2f mm: %s\n",
+        r.mesh_report.summary().c_str(), r.star.multi_hit_rays, r.star.rays,
+        100 * r.star.multi_hit_share, 1e3 * r.star.max_fold_depth,
+        r.star.star_shaped  ? "star-shaped"
+        : r.radial_envelope ? "nearly star-shaped, radial fit of the outer envelope"
+                            : "not star-shaped, Cartesian form");
+    std::printf("degree %d %s: dV %+.4f%%  dA %+.3f%%  RMS radial %.3e, distance %.3e of V^(1/3), "
+                "fit %.1f ms\n",
+                degree, r.quality.method.c_str(), 100 * r.quality.dV, 100 * r.quality.dA,
+                r.quality.rms_rel, r.quality.rms_distance_rel, 1e3 * r.quality.seconds);
     for (const auto& c : r.comparison)
-      std::printf("  compare %s: dV %+.4f%%  dA %+.3f%%  RMS %.3e\n", c.method.c_str(), 100 * c.dV,
-                  100 * c.dA, c.rms_rel);
+      std::printf(
+          "  compare %s: dV %+.4f%%  dA %+.3f%%  RMS radial %.3e, distance %.3e, fit %.1f ms\n",
+          c.method.c_str(), 100 * c.dV, 100 * c.dA, c.rms_rel, c.rms_distance_rel, 1e3 * c.seconds);
     if (blk.contains("clump"))
       std::printf("clump: %d spheres, %.1f%% covered, mean gap %.2f mm\n",
                   blk["clump"]["spheres"].get<int>(),
