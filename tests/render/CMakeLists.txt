@@ -14,7 +14,7 @@ add_executable(test_render
 target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_compile_definitions(test_render PRIVATE ROCKLAB_HAVE_RENDER=1)
 target_link_libraries(test_render PRIVATE rocklab_render_testkit CLI11::CLI11 GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_render rocklab_render_testkit MODULES ${VTK_LIBRARIES})
+# VTK object factories: registered by rocklab_render's own autoinit (render/CMakeLists.txt).
 gtest_discover_tests(test_render
   PROPERTIES LABELS render ENVIRONMENT "DISPLAY=" TIMEOUT 120
   DISCOVERY_TIMEOUT 60)
@@ -22,6 +22,7 @@ gtest_discover_tests(test_render
 # Frame-time benchmark: 20k and 100k spheres at 1280x720 (label extended; ~1 min).
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE rocklab_render_testkit GTest::gtest_main)
-gtest_discover_tests(bench_render
-  PROPERTIES LABELS "render;extended" ENVIRONMENT "DISPLAY=" TIMEOUT 600
-  DISCOVERY_TIMEOUT 60)
+# A plain add_test: gtest_discover_tests flattens a "render;extended" label list into properties.
+add_test(NAME render_bench_extended COMMAND bench_render)
+set_tests_properties(render_bench_extended PROPERTIES
+  LABELS "render;extended" ENVIRONMENT "DISPLAY=" TIMEOUT 600)
