@@ -1,5 +1,8 @@
 // rocklab-gui [run-dir] [--screenshot FILE.png]: the desktop view of a RockLab run directory.
 
+#include <memory>
+#include <string_view>
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
@@ -9,13 +12,32 @@
 
 #include "main_window.hpp"
 
+namespace {
+
+// --help and --version need no window: answering them without a QApplication lets them work
+// where there is no display (a QApplication aborts without one).
+bool only_asks_for_info(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "-h" || a == "--help" || a == "--help-all" || a == "-v" || a == "--version")
+      return true;
+  }
+  return false;
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
   // Must precede QApplication: VTK needs an OpenGL 3.2 core context, Qt's default is older.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  QApplication::setApplicationName(QStringLiteral("rocklab-gui"));
+  std::unique_ptr<QCoreApplication> app;
+  if (only_asks_for_info(argc, argv))
+    app = std::make_unique<QCoreApplication>(argc, argv);
+  else
+    app = std::make_unique<QApplication>(argc, argv);
+  QCoreApplication::setApplicationName(QStringLiteral("rocklab-gui"));
 #ifdef ROCKLAB_VERSION
-  QApplication::setApplicationVersion(QStringLiteral(ROCKLAB_VERSION));
+  QCoreApplication::setApplicationVersion(QStringLiteral(ROCKLAB_VERSION));
 #endif
 
   QCommandLineParser args;
@@ -23,7 +45,8 @@ int main(int argc, char** argv) {
   args.addHelpOption();
   args.addVersionOption();
   args.addPositionalArgument(QStringLiteral("run-dir"),
-                             QStringLiteral("Run directory written by `rocklab run --out`."));
+                             QStringLiteral("Run directory written by `rocklab run --out`."),
+                             QStringLiteral("[run-dir]"));
   const QCommandLineOption screenshot(
       QStringLiteral("screenshot"),
       QStringLiteral("Render the first snapshot (or --frame) of run-dir into FILE.png and exit."),
@@ -39,7 +62,7 @@ int main(int argc, char** argv) {
                                                 "-1 for the last."),
                                  QStringLiteral("index"), QStringLiteral("0"));
   args.addOption(frame);
-  args.process(app);
+  args.process(*app);
   const QStringList positional = args.positionalArguments();
   if (positional.size() > 1) args.showHelp(2);
   const bool batch = args.isSet(screenshot);

@@ -264,11 +264,9 @@ void MainWindow::toggle_play() {
 }
 
 void MainWindow::advance() {
-  if (slider_->value() >= slider_->maximum()) {
-    stop_playing();
-    return;
-  }
-  slider_->setValue(slider_->value() + 1);
+  slider_->setValue(std::min(slider_->value() + 1, slider_->maximum()));
+  // Stop on the last frame itself, not one tick later: the button then reads "Play" at once.
+  if (slider_->value() >= slider_->maximum()) stop_playing();
 }
 
 bool MainWindow::select_field(const std::string& source) {

@@ -3,11 +3,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
+
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCornerAnnotation.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGlyph3DMapper.h>
+#include <vtkImageData.h>
 #include <vtkLookupTable.h>
 #include <vtkPNGWriter.h>
 #include <vtkRenderer.h>
@@ -18,6 +22,19 @@
 #include <vtkWindowToImageFilter.h>
 
 namespace rocklab::gui {
+namespace {
+
+// Sphere tessellation for n particles: fewer triangles for big scenes, which otherwise take
+// seconds per frame with software OpenGL. Theta a multiple of 4 and phi - 1 even put vertices
+// at the poles, the equator and on the x and y axes, so a glyph spans exactly centre +- radius.
+void set_sphere_resolution(vtkSphereSource& sphere, vtkIdType n) {
+  const int theta = n <= 2000 ? 16 : n <= 20000 ? 12 : 8;
+  const int phi = n <= 2000 ? 13 : n <= 20000 ? 9 : 7;
+  if (sphere.GetThetaResolution() != theta) sphere.SetThetaResolution(theta);
+  if (sphere.GetPhiResolution() != phi) sphere.SetPhiResolution(phi);
+}
+
+} // namespace
 
 ParticleView::ParticleView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   setRenderWindow(window_);
@@ -27,8 +44,6 @@ ParticleView::ParticleView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   // The glyph is scaled by `radius` with factor 1, so the unit glyph must have radius 1 (the
   // sphere source's default is 0.5, which would draw every particle at half its size).
   sphere_->SetRadius(1.0);
-  sphere_->SetThetaResolution(16);
-  sphere_->SetPhiResolution(13); // odd: the equator is a ring of vertices, so x/y extents = r
   mapper_->SetSourceConnection(sphere_->GetOutputPort());
   mapper_->SetScaleArray("radius");
   mapper_->SetScaleModeToScaleByMagnitude();
@@ -69,10 +84,25 @@ ParticleView::ParticleView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
 
 ParticleView::~ParticleView() = default;
 
+void ParticleView::initializeGL() {
+  // Software OpenGL (Mesa llvmpipe: VNC, remote X, Xvfb) spends most of a frame resolving VTK's
+  // 8x multisampling, seconds per frame for a few thousand particles; without it playback is
+  // usable. Decided here because the context is current and VTK has not made its buffers yet.
+  const auto* name =
+      reinterpret_cast<const char*>(context()->functions()->glGetString(GL_RENDERER));
+  const QString renderer = name ? QString::fromLatin1(name) : QString();
+  if (renderer.contains(QLatin1String("llvmpipe")) || renderer.contains(QLatin1String("softpipe")))
+    window_->SetMultiSamples(0);
+  QVTKOpenGLNativeWidget::initializeGL();
+}
+
 void ParticleView::set_snapshot(vtkSmartPointer<vtkUnstructuredGrid> grid, double time) {
   grid_ = std::move(grid);
   const bool shown = grid_ && grid_->GetNumberOfPoints() > 0;
-  if (grid_) mapper_->SetInputData(grid_);
+  if (grid_) {
+    set_sphere_resolution(*sphere_, grid_->GetNumberOfPoints());
+    mapper_->SetInputData(grid_);
+  }
   actor_->SetVisibility(shown);
   bar_->SetVisibility(shown);
   char text[64] = "";
@@ -108,12 +138,20 @@ void ParticleView::render() {
 }
 
 std::string ParticleView::save_png(const std::string& file) {
+  // Without a GL context (no display, or Qt's offscreen platform) the grab below is empty and
+  // vtkPNGWriter would misleadingly report a full disk.
+  if (!isValid())
+    return "No OpenGL context for the 3D view: rocklab-gui needs an X display with OpenGL 3.2 "
+           "(headless: run it under xvfb-run -a).";
   renderWindow()->Render();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(renderWindow());
   grab->SetInputBufferTypeToRGB();
   grab->ReadFrontBufferOff(); // the widget renders into an offscreen framebuffer
   grab->Update();
+  int dims[3] = {0, 0, 0};
+  grab->GetOutput()->GetDimensions(dims);
+  if (dims[0] <= 0 || dims[1] <= 0) return "The 3D view rendered an empty image; nothing saved.";
   vtkNew<vtkPNGWriter> writer;
   writer->SetFileName(file.c_str());
   writer->SetInputConnection(grab->GetOutputPort());

@@ -38,6 +38,9 @@ public:
   // Renders now and writes the window's image. Returns an error message, empty on success.
   std::string save_png(const std::string& file);
 
+protected:
+  void initializeGL() override;
+
 private:
   void render();
 
