@@ -1,5 +1,6 @@
 // rocklab-gui [run-dir] [--screenshot FILE.png]: the desktop view of a RockLab run directory.
 
+#include <cstdio>
 #include <memory>
 #include <string_view>
 

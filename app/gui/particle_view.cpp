@@ -10,8 +10,10 @@
 #include <vtkCamera.h>
 #include <vtkCornerAnnotation.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkGenericRenderWindowInteractor.h>
 #include <vtkGlyph3DMapper.h>
 #include <vtkImageData.h>
+#include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkLookupTable.h>
 #include <vtkPNGWriter.h>
 #include <vtkRenderer.h>
@@ -39,6 +41,9 @@ void set_sphere_resolution(vtkSphereSource& sphere, vtkIdType n) {
 ParticleView::ParticleView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   setRenderWindow(window_);
   window_->AddRenderer(renderer_);
+  // Trackball (drag rotates, wheel zooms), explicitly: not the joystick mode that
+  // vtkInteractorStyleSwitch can start in, where the scene keeps spinning while the button is down.
+  interactor()->SetInteractorStyle(style_);
   renderer_->SetBackground(0.12, 0.13, 0.15);
 
   // The glyph is scaled by `radius` with factor 1, so the unit glyph must have radius 1 (the

@@ -14,6 +14,7 @@ class vtkActor;
 class vtkCornerAnnotation;
 class vtkGenericOpenGLRenderWindow;
 class vtkGlyph3DMapper;
+class vtkInteractorStyleTrackballCamera;
 class vtkLookupTable;
 class vtkRenderer;
 class vtkScalarBarActor;
@@ -52,6 +53,7 @@ private:
   vtkNew<vtkLookupTable> lut_;
   vtkNew<vtkScalarBarActor> bar_;
   vtkNew<vtkCornerAnnotation> time_text_;
+  vtkNew<vtkInteractorStyleTrackballCamera> style_;
   vtkSmartPointer<vtkUnstructuredGrid> grid_;
   bool camera_fitted_ = false;
 };
