@@ -17,14 +17,27 @@ std::string lower(std::string s) {
 
 } // namespace
 
+bool is_energy_column(const std::string& name) {
+  // engine/record/history.cpp: the ledger columns, in J.
+  static const char* ledger[] = {"kinetic_translation", "kinetic_rotation",   "strain",
+                                 "potential",           "dissipated_viscous", "dissipated_friction",
+                                 "dissipated_local",    "dissipated_bond",    "wall_work",
+                                 "ledger_total"};
+  for (const char* l : ledger)
+    if (name == l) return true;
+  const std::string low = lower(name);
+  const std::string suffix = "_energy";
+  return low.size() > suffix.size() &&
+         low.compare(low.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 std::vector<int> History::columns_containing(const std::string& needle) const {
   std::vector<int> out;
   const std::string n = lower(needle);
   for (std::size_t i = 0; i < table.header.size(); ++i) {
     const std::string h = lower(table.header[i]);
     if (h == "step" || h == "time") continue;
-    // "strain_energy" is an energy, not a strain: energies only match when asked for.
-    if (n != "energy" && h.find("energy") != std::string::npos) continue;
+    if (is_energy_column(table.header[i])) continue;
     if (h.find(n) != std::string::npos) out.push_back(static_cast<int>(i));
   }
   return out;
@@ -62,7 +75,9 @@ std::string state_annotation(const History& h, double t) {
     std::snprintf(buf, sizeof buf, "ε = %.3g %%", 100.0 * h.at(c, t));
     out += buf;
   }
-  if (const int c = h.column_containing("stress"); c >= 0) {
+  int stress = h.column_containing("axial_stress");
+  if (stress < 0) stress = h.column_containing("stress");
+  if (const int c = stress; c >= 0) {
     std::snprintf(buf, sizeof buf, "%sσ = %.3g MPa", out.empty() ? "" : ",  ", 1e-6 * h.at(c, t));
     out += buf;
   }

@@ -13,14 +13,17 @@ struct History {
   CsvTable table;
   std::vector<double> time; // the `time` column
 
-  // First column whose name contains `needle` (case-insensitive), skipping `step`, `time` and,
-  // unless the needle is "energy", energy columns (strain_energy is not a strain).
+  // First column whose name contains `needle` (case-insensitive), skipping `step`, `time` and
+  // energy columns (is_energy_column: the ledger's `strain` is strain energy, not a strain).
   int column_containing(const std::string& needle) const;
   // All such columns.
   std::vector<int> columns_containing(const std::string& needle) const;
   // Linear interpolation of a column at time t (clamped to the recorded span).
   double at(int column, double t) const;
 };
+
+// The engine's energy-ledger columns (J) and any `*_energy` column.
+bool is_energy_column(const std::string& name);
 
 // Missing file → std::nullopt; malformed → throws naming file, line and column.
 std::optional<History> read_history(const std::string& path);

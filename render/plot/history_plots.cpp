@@ -104,7 +104,9 @@ std::vector<std::string> history_plots(const std::string& csv, const std::string
     return v;
   };
   std::vector<std::pair<PlotSpec, std::string>> plots;
-  if (const int e = h->column_containing("strain"); e >= 0) {
+  int e = h->column_containing("axial_strain");
+  if (e < 0) e = h->column_containing("strain");
+  if (e >= 0) {
     PlotSpec p{
         "Stress–strain", h->table.header[static_cast<std::size_t>(e)] + " [%]", "stress [MPa]", {}};
     const auto x = scaled(e, 100.0);
@@ -131,13 +133,9 @@ std::vector<std::string> history_plots(const std::string& csv, const std::string
   }
   {
     PlotSpec p{"Energies", t_label, "energy [J]", {}};
-    for (std::size_t c = 0; c < h->table.header.size(); ++c) {
-      const std::string& name = h->table.header[c];
-      std::string low = name;
-      std::transform(low.begin(), low.end(), low.begin(), ::tolower);
-      if (low.find("energy") != std::string::npos || name.rfind("E_", 0) == 0)
-        p.series.push_back({name, t, scaled(static_cast<int>(c), 1.0)});
-    }
+    for (std::size_t c = 0; c < h->table.header.size(); ++c)
+      if (is_energy_column(h->table.header[c]))
+        p.series.push_back({h->table.header[c], t, scaled(static_cast<int>(c), 1.0)});
     if (!p.series.empty()) plots.emplace_back(p, "energy.png");
   }
   if (plots.empty()) return written;

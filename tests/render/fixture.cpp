@@ -305,13 +305,17 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
   }
   if (o.history) {
     std::ofstream h(fx.dir + "/history.csv");
-    h << "step,time,kinetic_energy,strain_energy,bond_energy,axial_strain,axial_stress,"
-         "broken_bonds,injection_pressure\n";
+    // The engine's ledger columns (engine/record/history.cpp), bond counts, then lab columns.
+    h << "step,time,kinetic_translation,kinetic_rotation,strain,potential,dissipated_bond,"
+         "ledger_total,contacts,bonds_intact,cracks_tensile,cracks_shear,axial_strain,"
+         "axial_stress,injection_pressure,energy_closure\n";
     for (int i = 0; i <= 50; ++i) {
       const double t = 1e-3 * (o.snapshots - 1) * i / 50.0, e = 0.01 * i / 50.0;
       const double sig = 1e8 * e / 0.005 * std::exp(1.0 - e / 0.005);
-      h << i * 10 << "," << t << "," << 0.1 * i << "," << 0.05 * i * i << "," << 2.0 * i << "," << e
-        << "," << sig << "," << i * i / 20 << "," << 1e6 * (5 + i % 7) << "\n";
+      h << i * 10 << "," << t << "," << 0.1 * i << "," << 0.01 * i << "," << 0.05 * i * i << ","
+        << 0.0 << "," << 2.0 * i << "," << 0.16 * i + 0.05 * i * i + 2.0 * i << "," << 5000 << ","
+        << 9000 - i * i / 10 << "," << i * i / 20 << "," << i * i / 40 << "," << e << "," << sig
+        << "," << 1e6 * (5 + i % 7) << "," << 1.0 << "\n";
     }
   }
   return fx;

@@ -113,7 +113,12 @@ TEST(RenderIO, HistoryStateAnnotation) {
   const Fixture fx = write_fixture("io_history", fo);
   const auto h = read_history(fx.dir + "/history.csv");
   ASSERT_TRUE(h.has_value());
+  // The ledger's `strain` column is strain energy: never taken for a strain.
   EXPECT_EQ(h->table.header[h->column_containing("strain")], "axial_strain");
+  EXPECT_TRUE(is_energy_column("strain"));
+  EXPECT_TRUE(is_energy_column("ledger_total"));
+  EXPECT_FALSE(is_energy_column("energy_closure")); // a ratio, not J
+  EXPECT_FALSE(is_energy_column("axial_strain"));
   const std::string s = state_annotation(*h, fx.times.back());
   EXPECT_NE(s.find("ε = 1 %"), std::string::npos) << s; // final axial strain 0.01
   EXPECT_NE(s.find("MPa"), std::string::npos) << s;

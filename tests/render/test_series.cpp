@@ -68,6 +68,8 @@ TEST(RenderPlots, StressStrainCurveIsDrawnInTheFirstSeriesColour) {
   const auto files = history_plots(fx.dir + "/history.csv", fx.dir + "/plots", 800, 500);
   ASSERT_FALSE(files.empty());
   EXPECT_EQ(std::filesystem::path(files[0]).filename(), "stress_strain.png");
+  ASSERT_EQ(files.size(), 4u);
+  EXPECT_EQ(std::filesystem::path(files[3]).filename(), "energy.png");
   const Image img = load_png(files[0]);
   EXPECT_EQ(img.width, 800);
   const Rgb c = plot_colour(0);
