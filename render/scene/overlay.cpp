@@ -1,6 +1,7 @@
 #include "render/scene/overlay.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <vtkActor2D.h>
 #include <vtkCoordinate.h>
@@ -78,10 +79,15 @@ void add_colour_bar(vtkRenderer* ren, vtkLookupTable* lut, const std::string& qu
   const std::string title = quantity + " [" + unit.unit + "]";
   bar->SetTitle(title.c_str());
   bar->SetNumberOfLabels(6);
-  bar->SetLabelFormat("%-#6.3g");
+  // Same decimals on every label, three significant digits at the top of the range.
+  const double top = std::max(std::abs(shown->GetRange()[0]), std::abs(shown->GetRange()[1]));
+  const int decimals =
+      top > 0 ? std::clamp(2 - static_cast<int>(std::floor(std::log10(top))), 0, 6) : 1;
+  const std::string format = "%." + std::to_string(decimals) + "f";
+  bar->SetLabelFormat(format.c_str());
   bar->SetOrientationToVertical();
   bar->UnconstrainedFontSizeOn();
-  bar->SetTextPositionToPrecedeScalarBar();
+  bar->SetTextPositionToSucceedScalarBar(); // labels right of the bar, into the free panel
   bar->SetVerticalTitleSeparation(static_cast<int>(h * 0.012));
   style(bar->GetTitleTextProperty(), font_px(h, 0.026), palette::text, true);
   style(bar->GetLabelTextProperty(), font_px(h, 0.022), palette::text, false);
@@ -89,7 +95,8 @@ void add_colour_bar(vtkRenderer* ren, vtkLookupTable* lut, const std::string& qu
   // The bar owns its side panel (a renderer of its own), so it fills most of it.
   bar->SetPosition(0.08, 0.08);
   bar->SetPosition2(0.84, 0.84);
-  bar->SetBarRatio(0.3);
+  bar->SetBarRatio(0.28);
+  bar->SetTextPad(6);
   bar->DrawFrameOff();
   ren->AddActor2D(bar);
 }

@@ -87,3 +87,27 @@ TEST(RenderBenchExtended, Spheres100kAt720p) {
   report("100k, whole specimen", time_frames(fx, false, 4));
   report("100k, whole specimen + section", time_frames(fx, true, 4));
 }
+
+// Example figures for docs/img (not a check): ROCKLAB_DOCS_IMG=<dir> bench_render
+//   --gtest_filter=*DocsExamples*
+TEST(RenderBenchExtended, DocsExamples) {
+  const char* dir = std::getenv("ROCKLAB_DOCS_IMG");
+  if (!dir || !*dir) GTEST_SKIP() << "set ROCKLAB_DOCS_IMG to write the example figures";
+  unsetenv("DISPLAY");
+  FixtureOptions fo;
+  fo.target_particles = 20000;
+  fo.snapshots = 2;
+  fo.contacts = false;
+  fo.shear_band = true;
+  const Fixture fx = write_fixture("docs", fo);
+  FrameOptions o;
+  o.width = 960;
+  o.height = 540;
+  o.title = "synthetic shear band (fixture)";
+  FrameRenderer disp(o);
+  disp.render_snapshot(fx.vtu.back(), std::string(dir) + "/displacement.png");
+  o.field = Field::Cracks;
+  o.title = "synthetic crack band (fixture)";
+  FrameRenderer cracks(o);
+  cracks.render_snapshot(fx.vtu.back(), std::string(dir) + "/cracks.png");
+}

@@ -121,7 +121,17 @@ Fixture write_fixture(const std::string& name, const FixtureOptions& o) {
       // the bottom — the colour test relies on it.
       const double h = o.two_d ? (p[1] + 0.5 * fx.height) : p[2];
       const double uz = -o.axial_displacement * f * h / zmax;
-      const double u[3] = {0.0, o.two_d ? uz : 0.0, o.two_d ? 0.0 : uz};
+      double u[3] = {0.0, o.two_d ? uz : 0.0, o.two_d ? 0.0 : uz};
+      if (o.shear_band && !o.two_d) {
+        // Band plane through the centre at 60° to the horizontal; the block above slides down it.
+        const double c = std::cos(M_PI / 3), sn = std::sin(M_PI / 3);
+        const double dist = (p[2] - 0.5 * fx.height) * c - p[0] * sn; // signed, m
+        const double w = 3.0 * r;
+        const double slide = o.axial_displacement * f / (1.0 + std::exp(-dist / w));
+        u[0] = slide * c;
+        u[1] = 0.0;
+        u[2] = -slide * sn;
+      }
       pts->SetPoint(i, p[0] + u[0], p[1] + u[1], p[2] + u[2]);
       id->SetValue(i, 1000 + i);
       rad->SetValue(i, r * (0.9 + 0.2 * ((i * 7919) % 100) / 100.0));

@@ -21,6 +21,9 @@ struct FixtureOptions {
   bool fluid = false;            // fluid VTP per snapshot (2D)
   bool walls = true;
   bool history = true;
+  // 3D: instead of the linear field, the upper block slides along an inclined band through the
+  // centre (the post-peak shear band of a triaxial test), smoothed over a few particle sizes.
+  bool shear_band = false;
 };
 
 struct Fixture {
