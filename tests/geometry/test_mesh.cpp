@@ -77,6 +77,97 @@ TEST(Import, ReadsObjAndStlWithScale) {
   }
 }
 
+namespace {
+void write_off(const TriMesh& m, const std::string& path) {
+  std::ofstream os(path);
+  os.precision(17);
+  os << "OFF\n" << m.vertices.size() << ' ' << m.faces.size() << " 0\n";
+  for (const auto& v : m.vertices)
+    os << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+  for (const auto& f : m.faces)
+    os << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+}
+void write_ascii_stl(const TriMesh& m, const std::string& path) {
+  std::ofstream os(path);
+  os.precision(17);
+  os << "solid t\n";
+  for (const auto& f : m.faces) {
+    os << "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k)
+      os << "vertex " << m.vertices[f[k]].x() << ' ' << m.vertices[f[k]].y() << ' '
+         << m.vertices[f[k]].z() << '\n';
+    os << "endloop\nendfacet\n";
+  }
+  os << "endsolid t\n";
+}
+std::string base64(const std::vector<unsigned char>& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const unsigned v = (in[i] << 16) | ((i + 1 < in.size() ? in[i + 1] : 0) << 8) |
+                       (i + 2 < in.size() ? in[i + 2] : 0);
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? t[v & 63] : '=';
+  }
+  return out;
+}
+// Minimal glTF 2.0: float positions and uint32 indices in one embedded buffer.
+void write_gltf(const TriMesh& m, const std::string& path) {
+  std::vector<unsigned char> buf;
+  auto put = [&](const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    buf.insert(buf.end(), c, c + n);
+  };
+  Eigen::Vector3f lo = m.vertices[0].cast<float>(), hi = lo;
+  for (const auto& v : m.vertices) {
+    const Eigen::Vector3f f = v.cast<float>();
+    lo = lo.cwiseMin(f);
+    hi = hi.cwiseMax(f);
+    put(f.data(), 12);
+  }
+  const std::size_t pos_bytes = buf.size();
+  for (const auto& f : m.faces)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = std::uint32_t(f[k]);
+      put(&i, 4);
+    }
+  std::ofstream os(path);
+  os << "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{"
+        "\"mesh\":0}],"
+     << "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],"
+     << "\"buffers\":[{\"byteLength\":" << buf.size()
+     << ",\"uri\":\"data:application/octet-stream;base64," << base64(buf) << "\"}],"
+     << "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" << pos_bytes
+     << "},{\"buffer\":0,\"byteOffset\":" << pos_bytes
+     << ",\"byteLength\":" << buf.size() - pos_bytes << "}],"
+     << "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" << m.vertices.size()
+     << ",\"type\":\"VEC3\",\"min\":[" << lo.x() << ',' << lo.y() << ',' << lo.z() << "],\"max\":["
+     << hi.x() << ',' << hi.y() << ',' << hi.z()
+     << "]},{\"bufferView\":1,\"componentType\":5125,\"count\":" << 3 * m.faces.size()
+     << ",\"type\":\"SCALAR\"}]}";
+}
+} // namespace
+
+TEST(Import, ReadsOffAsciiStlPlyAndGltf) {
+  const TriMesh m = ellipsoid_mesh(0.06, 0.04, 0.03, 3);
+  const double v_ref = mass_properties(m).volume;
+  const std::string off = temp_path("ell.off"), stl = temp_path("ell_ascii.stl"),
+                    gltf = temp_path("ell.gltf");
+  write_off(m, off);
+  write_ascii_stl(m, stl);
+  write_gltf(m, gltf);
+  for (const auto& p : {off, stl, gltf}) {
+    TriMesh in = load_mesh(p);
+    clean_mesh(in, p);
+    // glTF stores floats: 1e-6 relative.
+    EXPECT_NEAR(mass_properties(in).volume, v_ref, 1e-5 * v_ref) << p;
+  }
+  TriMesh ply = load_mesh(stone_path()); // ASCII PLY with normals and colours
+  EXPECT_EQ(ply.faces.size(), 3740u);
+}
+
 TEST(Import, EmptyFileIsAClearError) {
   const std::string p = temp_path("empty.stl");
   std::ofstream(p).close();
