@@ -111,7 +111,9 @@ std::vector<Snapshot> read_pvd(const fs::path& file) {
 
 RunDirectory open_run_directory(const fs::path& dir) {
   RunDirectory run;
-  run.dir = fs::absolute(dir);
+  // Normalised, without a trailing '/', so that dir.filename() names the run in the window.
+  run.dir = fs::absolute(dir).lexically_normal();
+  if (!run.dir.has_filename() && run.dir.has_parent_path()) run.dir = run.dir.parent_path();
   if (!fs::is_directory(run.dir)) throw LoadError(run.dir.string() + " is not a directory.");
   const fs::path summary = run.dir / "summary.json";
   const fs::path pvd = run.dir / "particles.pvd";
