@@ -222,3 +222,15 @@ TEST_F(Frames, OcclusionCullingChangesNoPixel) {
     }
   EXPECT_EQ(differ, 0);
 }
+
+TEST_F(Frames, ReferenceStateGivesTheStrainIntervalDisplacement) {
+  FixtureOptions fo;
+  fo.target_particles = 500;
+  const Fixture fx = write_fixture("reference", fo);  // u grows linearly: 0, A/2, A
+  FrameOptions o = options(Field::Displacement);
+  o.reference_vtu = fx.vtu[1];
+  FrameRenderer fr(o);
+  const FrameInfo info = fr.render_snapshot(fx.vtu[2], fx.dir + "/render/r.png");
+  // u(t2) - u(t1) is half of u(t2): the top particles moved A/2 in the interval.
+  EXPECT_NEAR(info.range.second, 0.5 * fo.axial_displacement, 0.06 * fo.axial_displacement);
+}
