@@ -9,6 +9,8 @@
 #include <vtkRenderer.h>
 #include <vtkSphereSource.h>
 
+#include "fixture.hpp"
+#include "image.hpp"
 #include "render/backend/glx_shim.h"
 #include "render/backend/render_context.hpp"
 #include "render/frame_renderer.hpp"
@@ -83,4 +85,46 @@ TEST(RenderBackend, TwoContextsInTurn) {
 TEST(RenderBackend, ConstructingAFrameRendererCreatesNoContext) {
   FrameRenderer fr(FrameOptions{});
   EXPECT_EQ(fr.backend(), Backend::Auto); // no GL context until a picture is asked for
+}
+
+// The GLX path, when an X server is available: ROCKLAB_TEST_GLX_DISPLAY=:99 with e.g. Xvfb :99
+// running (docs/RENDER.md). The shim must stay inactive and VTK's own X window must draw.
+TEST(RenderBackend, GLXDrawsWhenADisplayExists) {
+  const char* d = std::getenv("ROCKLAB_TEST_GLX_DISPLAY");
+  if (!d || !*d) GTEST_SKIP() << "set ROCKLAB_TEST_GLX_DISPLAY to an X display to test GLX";
+  setenv("DISPLAY", d, 1);
+  {
+    RenderContext ctx(160, 120);
+    ASSERT_EQ(ctx.backend(), Backend::GLX);
+    EXPECT_EQ(rl_glx_shim_is_active(), 0);
+    auto ren = vtkSmartPointer<vtkRenderer>::New();
+    ren->SetBackground(0, 1, 0);
+    ctx.window()->AddRenderer(ren);
+    auto img = ctx.render_and_capture();
+    EXPECT_EQ(static_cast<int>(img->GetScalarComponentAsDouble(3, 3, 0, 1)), 255);
+    EXPECT_EQ(static_cast<int>(img->GetScalarComponentAsDouble(3, 3, 0, 0)), 0);
+  }
+  // A whole frame through GLX matches the OSMesa frame (both are Mesa's llvmpipe here).
+  rl::render::test::FixtureOptions fo;
+  fo.target_particles = 1000;
+  const auto fx = rl::render::test::write_fixture("glx_frame", fo);
+  FrameOptions o;
+  o.width = 480;
+  o.height = 270;
+  o.range = std::make_pair(0.0, fo.axial_displacement);
+  o.backend = Backend::GLX;
+  FrameRenderer glx(o);
+  glx.render_snapshot(fx.vtu.back(), fx.dir + "/glx.png");
+  EXPECT_EQ(glx.backend(), Backend::GLX);
+  o.backend = Backend::OSMesa;
+  FrameRenderer osmesa(o);
+  osmesa.render_snapshot(fx.vtu.back(), fx.dir + "/osmesa.png");
+  const auto a = rl::render::test::load_png(fx.dir + "/glx.png");
+  const auto b = rl::render::test::load_png(fx.dir + "/osmesa.png");
+  ASSERT_EQ(a.data.size(), b.data.size());
+  int differ = 0;
+  for (std::size_t i = 0; i < a.data.size(); ++i)
+    differ += std::abs(a.data[i] - b.data[i]) > 24;
+  EXPECT_EQ(differ, 0);
+  unsetenv("DISPLAY");
 }

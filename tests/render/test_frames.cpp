@@ -226,7 +226,7 @@ TEST_F(Frames, OcclusionCullingChangesNoPixel) {
 TEST_F(Frames, ReferenceStateGivesTheStrainIntervalDisplacement) {
   FixtureOptions fo;
   fo.target_particles = 500;
-  const Fixture fx = write_fixture("reference", fo);  // u grows linearly: 0, A/2, A
+  const Fixture fx = write_fixture("reference", fo); // u grows linearly: 0, A/2, A
   FrameOptions o = options(Field::Displacement);
   o.reference_vtu = fx.vtu[1];
   FrameRenderer fr(o);
