@@ -15,7 +15,6 @@ target_compile_definitions(test_geometry PRIVATE ROCKLAB_SAMPLES_DIR="${PROJECT_
 gtest_discover_tests(test_geometry
   TEST_FILTER "-Extended*"
   PROPERTIES LABELS geometry)
-gtest_discover_tests(test_geometry
-  TEST_FILTER "Extended*"
-  TEST_PREFIX "extended."
-  PROPERTIES LABELS "geometry;extended")
+# The long suites as one ctest entry (gtest_discover_tests cannot give a test two labels).
+add_test(NAME geometry.extended COMMAND test_geometry --gtest_filter=Extended*)
+set_tests_properties(geometry.extended PROPERTIES LABELS "geometry;extended")
