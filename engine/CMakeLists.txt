@@ -4,6 +4,8 @@ add_library(rocklab_engine STATIC
   core/material.cpp
   core/simulation.cpp
   boundary/wall.cpp
+  body/clumps.cpp
+  body/clump_builder.cpp
   search/neighbour_list.cpp
   record/history.cpp
   record/vtu_writer.cpp

@@ -33,13 +33,15 @@ double Specimen::volume() const {
 
 double Specimen::mean_radius() const {
   double s = 0;
-  for (double x : r) s += x;
+  for (double x : r)
+    s += x;
   return r.empty() ? 0 : s / double(r.size());
 }
 
 double specimen_porosity(const Specimen& s) {
   double vs = 0;
-  for (double x : s.r) vs += 4.0 / 3.0 * std::numbers::pi * x * x * x;
+  for (double x : s.r)
+    vs += 4.0 / 3.0 * std::numbers::pi * x * x * x;
   const double v = s.volume();
   return v > 0 ? 1 - vs / v : 0;
 }
@@ -59,7 +61,8 @@ std::vector<double> draw_radii(const SpecimenSpec& spec, std::mt19937_64& rng) {
                        " needs a positive radius and a non-negative fraction");
   std::discrete_distribution<std::size_t> pick(g.fraction.begin(), g.fraction.end());
   std::vector<double> r(spec.count);
-  for (auto& x : r) x = g.radius[pick(rng)];
+  for (auto& x : r)
+    x = g.radius[pick(rng)];
   std::sort(r.begin(), r.end(), std::greater<>());
   return r;
 }
@@ -84,7 +87,8 @@ void scatter(Specimen& s, const std::vector<double>& r, std::mt19937_64& rng) {
       if (s.shape == SpecimenShape::Cylinder) {
         const double a = s.radius - ri;
         double px, py;
-        do px = u(rng), py = u(rng);
+        do
+          px = u(rng), py = u(rng);
         while (px * px + py * py > 1);
         x = {s.centre.x + a * px, s.centre.y + a * py, 0};
       } else {
@@ -117,10 +121,11 @@ void scatter(Specimen& s, const std::vector<double>& r, std::mt19937_64& rng) {
   }
 }
 
-bool stresses_at_target(const std::vector<Wall>& walls, double target, double tol) {
+double stress_error(const std::vector<Wall>& walls, double target) {
+  double e = 0;
   for (const auto& w : walls)
-    if (std::abs(w.stress() - target) > tol * target) return false;
-  return true;
+    e = std::max(e, std::abs(w.stress() - target) / target);
+  return e;
 }
 
 } // namespace
@@ -132,11 +137,13 @@ Specimen make_specimen(const SpecimenSpec& spec) {
   if (!(spec.initial_solid_fraction > 0 && spec.initial_solid_fraction < 0.4))
     throw SceneError("specimen: initial_solid_fraction must be in (0, 0.4)");
   if (!(spec.locked_stress > 0)) throw SceneError("specimen: locked_stress must be > 0");
-  if (!(spec.kn > 0) || !(spec.ks >= 0)) throw SceneError("specimen: kn must be > 0, ks >= 0");
+  if (!(spec.overlap_ratio > 0 && spec.overlap_ratio < 0.05))
+    throw SceneError("specimen: overlap_ratio must be in (0, 0.05)");
   std::mt19937_64 rng(spec.seed);
   const std::vector<double> radii = draw_radii(spec, rng);
   double vs = 0, rsum = 0;
-  for (double x : radii) vs += 4.0 / 3.0 * std::numbers::pi * x * x * x, rsum += x;
+  for (double x : radii)
+    vs += 4.0 / 3.0 * std::numbers::pi * x * x * x, rsum += x;
   const double rmean = rsum / double(radii.size());
 
   // The loose container: the same shape, volume = solids / initial solid fraction.
@@ -167,34 +174,58 @@ Specimen make_specimen(const SpecimenSpec& spec) {
   Material m;
   m.name = "grain";
   m.density = spec.density;
-  m.kn = spec.kn;
-  m.ks = spec.ks;
+  const double kn_pack = 4 * spec.locked_stress * rmean / spec.overlap_ratio;
+  m.kn = kn_pack;
+  m.ks = kn_pack;
   m.friction = 0;
   scene.materials.push_back(m);
   scene.options.gravity = {};
   scene.options.local_damping = 0.7;
-  for (std::size_t i = 0; i < s.size(); ++i) scene.particles.add(s.pos[i], s.r[i], spec.density, 0, 3);
+  scene.options.threads = spec.threads;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    scene.particles.add(s.pos[i], s.r[i], spec.density, 0, 3);
   ContactParams wc;
-  wc.kn = spec.kn;
-  wc.ks = spec.ks;
+  wc.kn = kn_pack;
+  wc.ks = kn_pack;
   wc.mu = 0;
   scene.walls = specimen_walls(s, wc);
   Simulation sim(std::move(scene));
-  const double vmax = 5e-4 * radii.back() / sim.dt(); // half a per mille of r_min per step
+  // Walls approach fast until they touch, then servo at most 1e-3 r_min per step with a soft
+  // gain (three coupled walls on a frictionless packing oscillate with the default one).
+  const double v_fast = 2e-3 * radii.back() / sim.dt(), v_slow = 1e-3 * radii.back() / sim.dt();
   for (auto& w : sim.walls()) {
-    w.servo.enabled = true;
+    w.servo.alpha = spec.servo_alpha;
     w.servo.target_stress = spec.locked_stress;
-    w.servo.max_velocity = vmax;
+    w.servo.max_velocity = v_slow;
   }
+  const double far = std::max({0.5 * s.height(), s.radius, s.half_x, s.half_y});
   bool done = false;
   std::uint64_t step = 0;
   while (!done && step < spec.max_steps) {
     refresh_stress_areas(sim.walls(), s.shape);
+    for (auto& w : sim.walls()) {
+      w.servo.enabled = w.contacts > 0;
+      if (w.servo.enabled) continue;
+      // speeds in proportion to the wall's distance from the centre: the cloud shrinks
+      // homothetically and keeps its aspect ratio
+      const double dist = w.shape == WallShape::Cylinder ? w.radius
+                          : std::abs(w.normal.z) > 0.5   ? 0.5 * s.height()
+                          : std::abs(w.normal.x) > 0.5   ? s.half_x
+                                                         : s.half_y;
+      const double vmax = v_fast * dist / far;
+      if (w.shape == WallShape::Cylinder)
+        w.radial_velocity = -vmax;
+      else
+        w.velocity = w.normal * vmax;
+    }
     sim.step();
     ++step;
-    if (step % 200 == 0 && step >= 2000)
-      done = stresses_at_target(sim.walls(), spec.locked_stress, spec.stress_tolerance) &&
-             unbalanced_force_ratio(sim) < spec.unbalanced_tolerance;
+    if (step % 200 == 0) {
+      const double err = stress_error(sim.walls(), spec.locked_stress);
+      const double unb = unbalanced_force_ratio(sim);
+      if (spec.progress) spec.progress(step, err, unb);
+      done = step >= 2000 && err < spec.stress_tolerance && unb < spec.unbalanced_tolerance;
+    }
   }
   s.packing_steps = step;
   s.unbalanced = unbalanced_force_ratio(sim);
@@ -212,12 +243,30 @@ Specimen make_specimen(const SpecimenSpec& spec) {
   s.z_max = box.z_max;
   const Particles& P = sim.particles();
   s.pos = P.pos;
-  // Pairs to bond: surfaces closer than the gap tolerance (Verlet candidates cover it).
-  s.gap_tolerance = std::min(spec.gap_ratio * rmean, 0.9 * sim.skin());
+  // Remove the packing overlaps: shrink sphere i by s_i = max(half its largest overlap with a
+  // sphere, its overlap with a wall); then s_i + s_j >= overlap_ij for every pair.
+  std::vector<double> shrink(s.size(), 0.0);
   const ContactList& C = sim.contacts();
   for (std::size_t p = 0; p < C.size(); ++p) {
     const auto i = C.i[p], j = C.j[p];
-    const double gap = norm(P.pos[j] - P.pos[i]) - P.radius[i] - P.radius[j];
+    const double ov = P.radius[i] + P.radius[j] - norm(P.pos[j] - P.pos[i]);
+    if (ov > 0)
+      shrink[i] = std::max(shrink[i], 0.5 * ov), shrink[j] = std::max(shrink[j], 0.5 * ov);
+  }
+  for (const auto& w : sim.walls())
+    for (std::size_t i = 0; i < s.size(); ++i)
+      shrink[i] = std::max(shrink[i], -wall_gap(w, P.pos[i], P.radius[i]));
+  s.max_shrink = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double d = shrink[i] > 0 ? shrink[i] * (1 + 1e-9) + 1e-15 : 0;
+    s.r[i] = P.radius[i] - d;
+    s.max_shrink = std::max(s.max_shrink, d);
+  }
+  // Pairs to bond: surfaces closer than the gap tolerance (Verlet candidates cover it).
+  s.gap_tolerance = std::min(spec.gap_ratio * rmean, 0.9 * sim.skin());
+  for (std::size_t p = 0; p < C.size(); ++p) {
+    const auto i = C.i[p], j = C.j[p];
+    const double gap = norm(P.pos[j] - P.pos[i]) - s.r[i] - s.r[j];
     if (gap < s.gap_tolerance) {
       s.bond_i.push_back(std::min(i, j));
       s.bond_j.push_back(std::max(i, j));
@@ -245,6 +294,7 @@ void save_specimen(const Specimen& s, const std::string& stem) {
   j["density"] = s.density;
   j["locked_stress"] = s.locked_stress;
   j["gap_tolerance"] = s.gap_tolerance;
+  j["max_shrink"] = s.max_shrink;
   j["porosity"] = s.porosity;
   j["coordination"] = s.coordination();
   j["unbalanced"] = s.unbalanced;
@@ -261,7 +311,8 @@ void save_specimen(const Specimen& s, const std::string& stem) {
   }
   std::ofstream f(stem + ".bonds.csv");
   f << "i,j\n";
-  for (std::size_t b = 0; b < s.bond_i.size(); ++b) f << s.bond_i[b] << ',' << s.bond_j[b] << '\n';
+  for (std::size_t b = 0; b < s.bond_i.size(); ++b)
+    f << s.bond_i[b] << ',' << s.bond_j[b] << '\n';
   if (!f) throw SceneError(stem + ".bonds.csv: cannot write");
 }
 
@@ -288,7 +339,8 @@ std::vector<std::vector<double>> read_csv(const std::string& path, std::size_t c
         used = 0;
       }
       if (used == 0 || !std::isfinite(v))
-        throw SceneError(path + ":" + std::to_string(no) + ": expected a number, got '" + cell + "'");
+        throw SceneError(path + ":" + std::to_string(no) + ": expected a number, got '" + cell +
+                         "'");
       row.push_back(v);
     }
     if (row.size() != columns)
@@ -330,6 +382,7 @@ Specimen load_specimen(const std::string& stem) {
     s.locked_stress = j.at("locked_stress");
     s.gap_tolerance = j.at("gap_tolerance");
     s.unbalanced = j.value("unbalanced", 0.0);
+    s.max_shrink = j.value("max_shrink", 0.0);
     s.packing_steps = j.value("packing_steps", std::uint64_t(0));
     s.grades.radius = j.at("grades").at("radius").get<std::vector<double>>();
     s.grades.fraction = j.at("grades").at("fraction").get<std::vector<double>>();
@@ -346,14 +399,15 @@ Specimen load_specimen(const std::string& stem) {
     const double n = double(s.size());
     if (!(row[0] >= 0 && row[0] < n && row[1] >= 0 && row[1] < n && row[0] != row[1]))
       throw SceneError(stem + ".bonds.csv:" + std::to_string(no) +
-                       ": expected two different particle indices below " + std::to_string(s.size()));
+                       ": expected two different particle indices below " +
+                       std::to_string(s.size()));
     s.bond_i.push_back(std::uint32_t(std::min(row[0], row[1])));
     s.bond_j.push_back(std::uint32_t(std::max(row[0], row[1])));
     ++no;
   }
   if (j.value("spheres", s.size()) != s.size())
-    throw SceneError(jp + ": says " + std::to_string(j.value("spheres", 0)) + " spheres, the CSV has " +
-                     std::to_string(s.size()));
+    throw SceneError(jp + ": says " + std::to_string(j.value("spheres", 0)) +
+                     " spheres, the CSV has " + std::to_string(s.size()));
   s.porosity = specimen_porosity(s);
   return s;
 }

@@ -11,6 +11,7 @@
 #include "core/vec3.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,15 +37,24 @@ struct SpecimenSpec {
   double depth_ratio = 1.0; // cuboid: depth / width
   SizeGrades grades = thesis_fig2_grades();
   std::uint64_t seed = 1;
-  double density = 2650;                 // kg/m^3
-  double kn = 1.516e9, ks = 1.516e9;     // N/m, grain contacts during packing (Table 1)
+  double density = 2650; // kg/m^3
+  // Packing contacts are soft: the stiffness is set so that the mean overlap at the locked-in
+  // stress is `overlap_ratio` x r_mean (kn = 4 sigma0 r_mean / overlap_ratio); then the servo is
+  // easy to drive. The overlaps are removed afterwards by shrinking each sphere by at most half
+  // its largest overlap (< overlap_ratio r), so the bonded specimen starts stress-free, whatever
+  // the stiffness of the later test (documented in docs/TRIAXIAL.md).
+  double overlap_ratio = 5e-3;
   double locked_stress = 1e5;            // Pa, isotropic servo target of the compaction
-  double initial_solid_fraction = 0.25;  // of the random cloud the walls start from
+  double initial_solid_fraction = 0.33;  // of the random cloud the walls start from
   double expected_solid_fraction = 0.60; // sets the container size of the cloud
   double gap_ratio = 0.02;               // bond pairs closer than gap_ratio x mean radius
-  double stress_tolerance = 0.02;        // compaction done when each wall is this close...
-  double unbalanced_tolerance = 5e-3;    // ... and the unbalanced-force ratio is below this
-  std::uint64_t max_steps = 200000;
+  double stress_tolerance = 0.05;        // compaction done when each wall is this close...
+  double unbalanced_tolerance = 5e-2;    // ... and the unbalanced-force ratio is below this
+  double servo_alpha = 0.05;             // relaxation factor of the wall servos
+  std::uint64_t max_steps = 100000;
+  int threads = 0; // OpenMP threads of the compaction (0: the runtime's default)
+  // Called at each convergence check: step, largest relative wall-stress error, unbalanced ratio.
+  std::function<void(std::uint64_t, double, double)> progress;
 };
 
 struct Specimen {
@@ -59,8 +69,9 @@ struct Specimen {
   // Provenance and measures.
   std::uint64_t seed = 0;
   double density = 2650, locked_stress = 0, gap_tolerance = 0;
-  double porosity = 0;                  // 1 - sphere volume / boundary volume
-  double unbalanced = 0;                // at the end of compaction
+  double max_shrink = 0; // largest radius reduction that removed the overlaps, m
+  double porosity = 0;   // 1 - sphere volume / boundary volume
+  double unbalanced = 0; // at the end of compaction
   std::uint64_t packing_steps = 0;
   SizeGrades grades;
 

@@ -2,6 +2,7 @@
 # Tests named Extended* take minutes and carry the `extended` label (ctest -LE extended skips).
 add_executable(test_lab
   test_bond_models.cpp
+  test_specimen.cpp
 )
 target_link_libraries(test_lab PRIVATE rocklab_engine rocklab_scenario GTest::gtest_main)
 target_compile_definitions(test_lab PRIVATE ROCKLAB_SAMPLES="${PROJECT_SOURCE_DIR}/samples")

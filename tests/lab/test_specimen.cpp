@@ -1,0 +1,76 @@
+// Specimens: reproducible from their seed, compacted to the locked-in stress, bonded pairs within
+// the gap tolerance, and saved/loaded without loss.
+#include "lab/specimen.hpp"
+#include "lab_fixtures.hpp"
+
+#include "core/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace rl;
+
+TEST(Specimen, SmallCylinderIsDenseBondedAndReproducible) {
+  const Specimen& s = lab_test::small_cylinder();
+  EXPECT_EQ(s.size(), lab_test::kSmallCount);
+  EXPECT_GT(s.bond_i.size(), s.size()); // coordination > 2 (small specimens: walls lower it)
+  EXPECT_GT(s.porosity, 0.3);
+  EXPECT_LT(s.porosity, 0.47);
+  EXPECT_NEAR(s.height() / s.width(), 2.0, 0.25);
+  for (std::size_t b = 0; b < s.bond_i.size(); ++b) {
+    const double gap =
+        norm(s.pos[s.bond_j[b]] - s.pos[s.bond_i[b]]) - s.r[s.bond_i[b]] - s.r[s.bond_j[b]];
+    ASSERT_LT(gap, s.gap_tolerance);
+  }
+  // every sphere inside the boundary (up to the small wall overlaps of the compaction)
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Vec3 d = s.pos[i] - s.centre;
+    ASSERT_LT(std::hypot(d.x, d.y) + s.r[i], s.radius * (1 + 1e-3));
+    ASSERT_GT(s.pos[i].z - s.r[i], s.z_min - 1e-3 * s.r[i]);
+    ASSERT_LT(s.pos[i].z + s.r[i], s.z_max + 1e-3 * s.r[i]);
+  }
+}
+
+TEST(Specimen, SameSeedSameSpecimen) {
+  SpecimenSpec spec = lab_test::small_spec();
+  spec.count = 150;
+  const Specimen a = make_specimen(spec), b = make_specimen(spec);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(norm(a.pos[i] - b.pos[i]), 0.0);
+  EXPECT_EQ(a.bond_i, b.bond_i);
+  spec.seed = 99;
+  const Specimen c = make_specimen(spec);
+  EXPECT_GT(norm(a.pos[0] - c.pos[0]), 0.0);
+}
+
+TEST(Specimen, SaveLoadRoundTrip) {
+  const Specimen& s = lab_test::small_cylinder();
+  const auto dir = std::filesystem::temp_directory_path() / "rocklab_specimen_test";
+  std::filesystem::create_directories(dir);
+  const std::string stem = (dir / "spec").string();
+  save_specimen(s, stem);
+  const Specimen t = load_specimen(stem);
+  ASSERT_EQ(t.size(), s.size());
+  EXPECT_EQ(t.bond_i, s.bond_i);
+  EXPECT_EQ(t.bond_j, s.bond_j);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    ASSERT_EQ(norm(t.pos[i] - s.pos[i]), 0.0);
+  EXPECT_DOUBLE_EQ(t.porosity, s.porosity);
+  EXPECT_EQ(t.radius, s.radius);
+  // a damaged file names its line
+  {
+    std::ofstream f(stem + ".bonds.csv", std::ios::app);
+    f << "3,x\n";
+  }
+  try {
+    load_specimen(stem);
+    FAIL() << "expected an error";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find(".bonds.csv:" + std::to_string(s.bond_i.size() + 2)),
+              std::string::npos)
+        << e.what();
+  }
+}
