@@ -13,8 +13,10 @@ struct PackedOptions {
   double d_min = 0.010;  // m (thesis: 10-16.6 mm for a ~0.1 m block)
   double d_max = 0.0166; // m
   std::uint64_t seed = 1;
-  bool outside_in = true; // visit candidates from the surface inwards (false: random order)
-  double voxel = 0;       // candidate grid spacing; 0 = d_min / 5
+  // Order in which candidate centres are visited: from the surface inwards (default), from the
+  // core outwards, or at random (plain sequential addition).
+  enum class Order { OutsideIn, InsideOut, Random } order = Order::OutsideIn;
+  double voxel = 0; // candidate grid spacing; 0 = d_min / 5
 };
 
 // Sequential addition inside the body (spheres wholly inside, no overlaps): candidate centres

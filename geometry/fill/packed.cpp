@@ -33,9 +33,12 @@ std::vector<Sphere> packed_fill(const Body& body, const PackedOptions& opt) {
   for (auto& c : cand)
     c.r_target = rmin + (rmax - rmin) * U(rng);
   std::shuffle(cand.begin(), cand.end(), rng);
-  if (opt.outside_in)
+  if (opt.order == PackedOptions::Order::OutsideIn)
     std::stable_sort(cand.begin(), cand.end(),
                      [](const Cand& a, const Cand& b) { return a.depth < b.depth; });
+  else if (opt.order == PackedOptions::Order::InsideOut)
+    std::stable_sort(cand.begin(), cand.end(),
+                     [](const Cand& a, const Cand& b) { return a.depth > b.depth; });
 
   SphereHash hash(body.lo(), body.hi(), 2 * rmax);
   std::vector<Sphere> out;

@@ -177,7 +177,7 @@ TEST(Import, EmptyFileIsAClearError) {
 TEST(Import, WrongFormatIsAClearError) {
   const std::string p = temp_path("garbage.ply");
   std::ofstream(p) << "this is not a mesh\n12 34\n";
-  expect_error([&] { load_mesh(p); }, {p});
+  expect_error([&] { load_mesh(p); }, {p, "cannot read as a mesh"});
   const std::string q = temp_path("missing_file.obj");
   expect_error([&] { load_mesh(q); }, {q, "no such file"});
 }
