@@ -15,6 +15,7 @@ add_library(rocklab_engine STATIC
   lab/equilibrium.cpp
   lab/lab_walls.cpp
   lab/specimen.cpp
+  lab/triaxial.cpp
 )
 target_include_directories(rocklab_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab_engine PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

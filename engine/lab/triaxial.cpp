@@ -1,0 +1,350 @@
+#include "lab/triaxial.hpp"
+
+#include "bond/bond_registry.hpp"
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+#include "lab/calibration.hpp"
+#include "lab/equilibrium.hpp"
+#include "lab/lab_walls.hpp"
+#include "lab/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+namespace rl {
+
+using namespace lab_wall;
+
+Scene triaxial_scene(const Specimen& s, const TriaxialSpec& spec) {
+  const int model = bond_model_index(spec.model);
+  if (model < 0)
+    throw SceneError("triaxial: unknown bond model '" + spec.model +
+                     "' (known: " + bond_model_names() + ")");
+  if (!(spec.bond.kn > 0)) throw SceneError("triaxial: the bond group needs kn > 0");
+  if (!(spec.mass_scale > 0)) throw SceneError("triaxial: mass_scale must be > 0");
+  if (spec.path == TriaxialPath::Compression && !(spec.sigma3 > 0))
+    throw SceneError("triaxial: a compression test needs sigma3 > 0 (use the uniaxial path)");
+  Scene sc;
+  Material m;
+  m.name = "grain";
+  m.density = (spec.density > 0 ? spec.density : s.density) * spec.mass_scale;
+  m.kn = spec.bond.kn;
+  m.ks = spec.bond.ks;
+  m.friction = spec.grain_friction;
+  sc.materials.push_back(m);
+  sc.options.gravity = {};
+  sc.options.local_damping = spec.local_damping;
+  sc.options.safety_factor = spec.safety_factor;
+  sc.options.threads = spec.threads;
+  double rmax = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    sc.particles.add(s.pos[i], s.r[i], m.density, 0, 3);
+    rmax = std::max(rmax, s.r[i]);
+  }
+  ContactParams wc;
+  wc.kn = wc.ks = spec.wall_stiffness_ratio * spec.bond.kn;
+  wc.mu = 0;
+  sc.walls = specimen_walls(s, wc);
+  BondParams g = spec.bond;
+  if (g.name.empty()) g.name = "matrix";
+  if (spec.model == "parallel_bond" && g.kr == 0) g.kr = calib::parallel_bond_kr(g, rmax);
+  sc.bond_groups.push_back(g);
+  BondList& B = sc.bonds;
+  for (std::size_t b = 0; b < s.bond_i.size(); ++b) {
+    const auto i = s.bond_i[b], j = s.bond_j[b];
+    B.i.push_back(i);
+    B.j.push_back(j);
+    B.model.push_back(std::uint8_t(model));
+    B.group.push_back(0);
+    B.family.push_back(BondFamily::Matrix);
+    B.intact.push_back(1);
+    BondState st;
+    const double gap = norm(s.pos[j] - s.pos[i]) - s.r[i] - s.r[j];
+    st.aux[0] = std::max(gap, 0.0); // as Simulation::add_bond: force-free at bonding
+    B.state.push_back(st);
+  }
+  return sc;
+}
+
+namespace {
+double servo_error(const std::vector<Wall>& walls, double target) {
+  double e = 0;
+  for (const auto& w : walls)
+    e = std::max(e, std::abs(w.stress() - target) / target);
+  return e;
+}
+double min_radius(const Simulation& sim) {
+  const auto& r = sim.particles().radius;
+  return *std::min_element(r.begin(), r.end());
+}
+} // namespace
+
+std::uint64_t consolidate(Simulation& sim, const TriaxialSpec& spec, SpecimenShape shape) {
+  auto& W = sim.walls();
+  const double vmax = 1e-4 * min_radius(sim) / sim.dt();
+  for (auto& w : W) {
+    w.servo.enabled = true;
+    w.servo.target_stress = spec.sigma3;
+    w.servo.max_velocity = vmax;
+    w.servo.alpha = 0.2;
+  }
+  std::uint64_t k = 0;
+  for (; k < spec.max_consolidation_steps; ++k) {
+    refresh_stress_areas(W, shape);
+    sim.step();
+    if (k % 100 == 99 && servo_error(W, spec.sigma3) < spec.consolidation_tolerance &&
+        unbalanced_force_ratio(sim) < 0.05)
+      break;
+  }
+  if (k == spec.max_consolidation_steps)
+    throw SceneError("triaxial: consolidation to sigma3 = " + std::to_string(spec.sigma3) +
+                     " Pa did not converge in " + std::to_string(k) + " steps (wall-stress error " +
+                     std::to_string(servo_error(W, spec.sigma3)) +
+                     "); raise max_consolidation_steps");
+  for (auto& w : W) {
+    w.servo.enabled = false;
+    w.velocity = Vec3{};
+    w.radial_velocity = 0;
+  }
+  return k + 1;
+}
+
+TriaxialLoading::TriaxialLoading(Simulation& sim, const TriaxialSpec& spec, SpecimenShape shape)
+    : sim_(sim), spec_(spec), shape_(shape) {
+  if (shape != SpecimenShape::Cylinder)
+    throw SceneError("triaxial: the loading stage drives cylinder specimens only");
+}
+
+void TriaxialLoading::on_start(const Simulation&) {
+  auto& W = sim_.walls();
+  const LabBox b = measure_box(W, shape_);
+  h0_ = b.height();
+  r0_ = b.radius;
+  const double eps_step =
+      spec_.strain_rate > 0 ? spec_.strain_rate * sim_.dt() : spec_.strain_per_step;
+  v_platen_ = 0.5 * eps_step * h0_ / sim_.dt();
+  W[kBottom].servo.enabled = W[kTop].servo.enabled = false;
+  W[kBottom].velocity = W[kBottom].normal * v_platen_;
+  W[kTop].velocity = W[kTop].normal * v_platen_;
+  Wall& lat = W[kLateral];
+  if (spec_.path == TriaxialPath::Compression) {
+    lat.servo.enabled = true;
+    lat.servo.target_stress = spec_.sigma3;
+    lat.servo.max_velocity = 1e-4 * min_radius(sim_) / sim_.dt();
+    lat.servo.alpha = 0.2;
+  } else { // uniaxial: no lateral wall (moved well away), lateral strain from the outer grains
+    lat.servo.enabled = false;
+    lat.radial_velocity = 0;
+    lat.radius = 2 * r0_;
+    const auto& P = sim_.particles();
+    rho0_.assign(P.size(), -1);
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double rho = std::hypot(P.pos[i].x - lat.point.x, P.pos[i].y - lat.point.y);
+      if (rho + P.radius[i] > 0.8 * r0_) rho0_[i] = rho;
+    }
+  }
+  refresh_stress_areas(W, shape_);
+  if (spec_.path == TriaxialPath::Uniaxial) {
+    W[kBottom].area = W[kTop].area = std::numbers::pi * r0_ * r0_;
+  }
+  bonds0_ = sim_.bonds().intact_count();
+  cracks0_ = sim_.cracks().size();
+  rec_.clear();
+  rec_.push_back(measure());
+}
+
+TriaxialRecord TriaxialLoading::measure() const {
+  const auto& W = sim_.walls();
+  const LabBox b = measure_box(W, shape_);
+  TriaxialRecord r{};
+  r.eps_a = (h0_ - b.height()) / h0_;
+  if (spec_.path == TriaxialPath::Compression) {
+    r.eps_l = (r0_ - b.radius) / r0_;
+    r.sigma3 = W[kLateral].stress();
+  } else {
+    const auto& P = sim_.particles();
+    const Vec3 c = W[kLateral].point;
+    double s = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (rho0_[i] <= 0) continue;
+      s += (rho0_[i] - std::hypot(P.pos[i].x - c.x, P.pos[i].y - c.y)) / rho0_[i];
+      ++n;
+    }
+    r.eps_l = n ? s / double(n) : 0;
+    r.sigma3 = 0;
+  }
+  r.eps_v = r.eps_a + 2 * r.eps_l;
+  r.sigma1 = 0.5 * (W[kBottom].stress() + W[kTop].stress());
+  r.q = r.sigma1 - r.sigma3;
+  for (std::size_t k = cracks0_; k < sim_.cracks().size(); ++k)
+    (sim_.cracks()[k].mode == BreakMode::Tensile ? r.tensile : r.shear) += 1;
+  r.unbalanced = unbalanced_force_ratio(sim_);
+  return r;
+}
+
+void TriaxialLoading::on_step(const Simulation&) {
+  auto& W = sim_.walls();
+  if (spec_.path == TriaxialPath::Compression) refresh_stress_areas(W, shape_);
+  ++steps_;
+  if (steps_ % spec_.record_every != 0) return;
+  const TriaxialRecord r = measure();
+  rec_.push_back(r);
+  if (r.q > peak_q_) peak_q_ = r.q, peak_eps_ = r.eps_a, peak_index_ = rec_.size() - 1;
+  const bool past =
+      r.eps_a > peak_eps_ + spec_.post_peak_strain && r.q < spec_.stop_fraction * peak_q_;
+  stop_ = past || r.eps_a > spec_.max_strain;
+}
+
+void TriaxialLoading::columns(std::vector<std::string>& c) const {
+  for (const char* n : {"eps_axial", "eps_lateral", "eps_volumetric", "sigma1", "sigma3", "q",
+                        "cracks_tensile", "cracks_shear", "bonds_intact", "unbalanced"})
+    c.push_back(n);
+}
+
+void TriaxialLoading::values(const Simulation&, std::vector<double>& v) const {
+  const TriaxialRecord r = measure();
+  for (double x : {r.eps_a, r.eps_l, r.eps_v, r.sigma1, r.sigma3, r.q, double(r.tensile),
+                   double(r.shear), double(sim_.bonds().intact_count()), r.unbalanced})
+    v.push_back(x);
+}
+
+namespace {
+// Least-squares slope of y over x.
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = double(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
+  const double d = n * sxx - sx * sx;
+  return d != 0 ? (n * sxy - sx * sy) / d : 0;
+}
+} // namespace
+
+nlohmann::json TriaxialLoading::results(const Simulation& sim) const {
+  nlohmann::json j;
+  j["path"] = spec_.path == TriaxialPath::Compression ? "compression" : "uniaxial";
+  j["model"] = spec_.model;
+  j["sigma3_target"] = spec_.sigma3;
+  j["records"] = rec_.size();
+  if (rec_.size() < 3) return j;
+  // Elastic part: pre-peak records with q between 10 % and 50 % of the peak.
+  std::vector<double> ea, q, el;
+  for (std::size_t k = 0; k <= peak_index_; ++k)
+    if (rec_[k].q >= 0.1 * peak_q_ && rec_[k].q <= 0.5 * peak_q_)
+      ea.push_back(rec_[k].eps_a), q.push_back(rec_[k].q), el.push_back(rec_[k].eps_l);
+  const double E = ea.size() >= 3 ? slope(ea, q) : 0;
+  const double nu = ea.size() >= 3 ? -slope(ea, el) : 0;
+  const TriaxialRecord& pk = rec_[peak_index_];
+  const TriaxialRecord& last = rec_.back();
+  const bool post_peak = stop_ && last.eps_a <= spec_.max_strain;
+  // Residual: the mean q of the last 10 % of the records (meaningful after the post-peak stop).
+  const std::size_t tail = std::max<std::size_t>(1, rec_.size() / 10);
+  double res = 0;
+  for (std::size_t k = rec_.size() - tail; k < rec_.size(); ++k)
+    res += rec_[k].q;
+  res /= double(tail);
+  // Eq. 8: V_n = (CN(eps + d eps) - CN(eps)) / CN_* with CN_* the cracks of the whole loading.
+  const double cn_total = double(last.tensile + last.shear);
+  nlohmann::json vn = nlohmann::json::array();
+  double vn_max = 0, vn_max_eps = 0;
+  for (std::size_t k = 1; k < rec_.size(); ++k) {
+    const double d =
+        double(rec_[k].tensile + rec_[k].shear) - double(rec_[k - 1].tensile + rec_[k - 1].shear);
+    const double v = cn_total > 0 ? d / cn_total : 0;
+    vn.push_back({rec_[k].eps_a, v});
+    if (v > vn_max) vn_max = v, vn_max_eps = rec_[k].eps_a;
+  }
+  double unb_mean = 0, unb_max = 0;
+  for (std::size_t k = 1; k <= peak_index_; ++k)
+    unb_mean += rec_[k].unbalanced, unb_max = std::max(unb_max, rec_[k].unbalanced);
+  if (peak_index_ > 0) unb_mean /= double(peak_index_);
+  const std::size_t intact = sim.bonds().intact_count();
+  j["young_modulus"] = E;
+  j["poisson_ratio"] = nu;
+  j["elastic_fit_points"] = ea.size();
+  j["peak_q"] = pk.q;
+  j["peak_sigma1"] = pk.sigma1;
+  j["peak_sigma3"] = pk.sigma3;
+  j["peak_axial_strain"] = pk.eps_a;
+  j["peak_volumetric_strain"] = pk.eps_v;
+  j["reached_post_peak"] = post_peak;
+  j["residual_q"] = res;
+  j["final_axial_strain"] = last.eps_a;
+  j["bonds_initial"] = bonds0_;
+  j["bonds_intact"] = intact;
+  j["cracks"] = {{"tensile", last.tensile},
+                 {"shear", last.shear},
+                 {"tensile_at_peak", pk.tensile},
+                 {"shear_at_peak", pk.shear},
+                 {"tensile_share", cn_total > 0 ? double(last.tensile) / cn_total : 0.0}};
+  j["cracks_equal_intact_loss"] = last.tensile + last.shear == bonds0_ - intact;
+  j["breakage_rate"] = {
+      {"max", vn_max},
+      {"axial_strain_at_max", vn_max_eps},
+      {"record_strain_interval", rec_.size() > 1 ? rec_[1].eps_a - rec_[0].eps_a : 0.0},
+      {"series", vn}};
+  j["loading"] = {{"time_step", sim.dt()},
+                  {"axial_strain_per_step", 2 * v_platen_ * sim.dt() / h0_},
+                  {"axial_strain_rate", 2 * v_platen_ / h0_},
+                  {"platen_velocity", v_platen_},
+                  {"mass_scale", spec_.mass_scale},
+                  {"local_damping", spec_.local_damping},
+                  {"unbalanced_pre_peak_mean", unb_mean},
+                  {"unbalanced_pre_peak_max", unb_max},
+                  {"steps", steps_}};
+  j["specimen_height0"] = h0_;
+  j["specimen_radius0"] = r0_;
+  return j;
+}
+
+TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
+                             const std::string& out_dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim(triaxial_scene(s, spec));
+  std::uint64_t cons = 0;
+  if (spec.path == TriaxialPath::Compression) cons = consolidate(sim, spec, s.shape);
+  sim.set_reference();
+  auto loading = std::make_unique<TriaxialLoading>(sim, spec, s.shape);
+  TriaxialLoading* probe = loading.get();
+  TriaxialOutcome out;
+  const std::uint64_t max_steps =
+      std::uint64_t(
+          std::ceil(1.2 * spec.max_strain /
+                    (spec.strain_rate > 0 ? spec.strain_rate * sim.dt() : spec.strain_per_step))) +
+      10;
+  if (!out_dir.empty()) {
+    std::vector<std::unique_ptr<Probe>> probes;
+    probes.push_back(std::move(loading));
+    RunOptions opt;
+    opt.max_steps = max_steps;
+    opt.history_interval = double(spec.record_every) * sim.dt();
+    opt.out_dir = out_dir;
+    const RunOutcome o = run(sim, probes, opt);
+    out.summary = summary(sim, probes, o);
+    out.summary["triaxial"] = probe->results(sim);
+    out.records = probe->records();
+    loading = nullptr;
+    out.summary["consolidation_steps"] = cons;
+    std::ofstream(std::filesystem::path(out_dir) / "summary.json") << out.summary.dump(2) << "\n";
+    return out;
+  }
+  probe->on_start(sim);
+  for (std::uint64_t k = 0; k < max_steps && !probe->wants_stop(); ++k) {
+    sim.step();
+    probe->on_step(sim);
+  }
+  out.summary["triaxial"] = probe->results(sim);
+  out.summary["consolidation_steps"] = cons;
+  out.summary["particles"] = sim.particles().size();
+  out.summary["wall_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.records = probe->records();
+  return out;
+}
+
+} // namespace rl
