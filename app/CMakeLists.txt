@@ -3,6 +3,7 @@
 # Scenario files (TOML) -> engine scene. A library so that tests load scenarios too.
 add_library(rocklab_scenario STATIC
   scenario/scenario.cpp
+  scenario/triaxial_scenario.cpp
 )
 target_include_directories(rocklab_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab_scenario PUBLIC rocklab_engine PkgConfig::TOMLPP)
@@ -13,6 +14,7 @@ add_executable(rocklab
   cli/cmd_bench.cpp
   cli/progress.cpp
   cli/bench_cases.cpp
+  cli/cmd_triaxial.cpp
 )
 target_include_directories(rocklab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab PRIVATE rocklab_scenario rocklab_engine CLI11::CLI11)

@@ -14,6 +14,7 @@ struct ExitCode {
 
 void register_run(CLI::App& app);    // rocklab run <scenario.toml> --out DIR
 void register_bench(CLI::App& app);  // rocklab bench [--quick] [--case NAME]
+void register_triaxial(CLI::App& app); // rocklab triaxial <scenario.toml> --out DIR [--envelope]
 #ifdef ROCKLAB_HAVE_GEOMETRY
 void register_geometry(CLI::App& app);  // rocklab reconstruct ..., rocklab blocks ...
 #endif

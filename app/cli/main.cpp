@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   rl::cli::register_run(app);
   rl::cli::register_bench(app);
+  rl::cli::register_triaxial(app);
 #ifdef ROCKLAB_HAVE_GEOMETRY
   rl::cli::register_geometry(app);
 #endif

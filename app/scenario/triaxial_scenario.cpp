@@ -1,0 +1,293 @@
+#include "scenario/triaxial_scenario.hpp"
+
+#include "bond/bond_registry.hpp"
+#include "lab/calibration.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace rl {
+
+namespace {
+
+// One TOML table, every key checked (the same rules and messages as scenario.cpp's reader).
+class Table {
+public:
+  Table(const toml::table& t, std::string where, const std::string& file)
+      : t_(t), where_(std::move(where)), file_(file) {}
+
+  void finish() const {
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (asked_.count(key)) continue;
+      std::string known;
+      for (const auto& u : asked_)
+        known += (known.empty() ? "" : ", ") + u;
+      fail(v, "unknown key '" + key + "' in " + where_ + " (expected one of: " + known + ")");
+    }
+  }
+  bool has(const std::string& k) {
+    asked_.insert(k);
+    return t_.contains(k);
+  }
+  double number(const std::string& k, double def) {
+    const toml::node* n = get(k);
+    if (!n) return def;
+    if (!n->is_number()) fail(*n, "'" + k + "' in " + where_ + " must be a number");
+    return n->value<double>().value();
+  }
+  double positive(const std::string& k, double def) {
+    const double v = number(k, def);
+    if (t_.contains(k) && !(v > 0)) fail(*t_.get(k), "'" + k + "' in " + where_ + " must be > 0");
+    return v;
+  }
+  double non_negative(const std::string& k, double def) {
+    const double v = number(k, def);
+    if (t_.contains(k) && !(v >= 0)) fail(*t_.get(k), "'" + k + "' in " + where_ + " must be >= 0");
+    return v;
+  }
+  double fraction(const std::string& k, double def) {
+    const double v = number(k, def);
+    if (t_.contains(k) && !(v > 0 && v < 1))
+      fail(*t_.get(k), "'" + k + "' in " + where_ + " must be in (0, 1)");
+    return v;
+  }
+  long integer(const std::string& k, long def, long min) {
+    const toml::node* n = get(k);
+    if (!n) return def;
+    if (!n->is_integer()) fail(*n, "'" + k + "' in " + where_ + " must be an integer");
+    const long v = long(n->value<int64_t>().value());
+    if (v < min) fail(*n, "'" + k + "' in " + where_ + " must be >= " + std::to_string(min));
+    return v;
+  }
+  std::string choice(const std::string& k, const std::string& def,
+                     const std::vector<std::string>& allowed) {
+    const toml::node* n = get(k);
+    if (!n) return def;
+    if (!n->is_string()) fail(*n, "'" + k + "' in " + where_ + " must be a string");
+    const std::string v = n->value<std::string>().value();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      std::string a;
+      for (const auto& s : allowed)
+        a += (a.empty() ? "" : ", ") + s;
+      fail(*n, "'" + k + "' in " + where_ + " must be one of: " + a + " (got '" + v + "')");
+    }
+    return v;
+  }
+  std::vector<double> numbers(const std::string& k) {
+    const toml::node* n = get(k);
+    if (!n) return {};
+    const toml::array* a = n->as_array();
+    if (!a || a->empty() ||
+        !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+      fail(*n, "'" + k + "' in " + where_ + " must be a non-empty array of numbers");
+    std::vector<double> out;
+    for (const auto& e : *a)
+      out.push_back(e.value<double>().value());
+    return out;
+  }
+  const toml::node* node(const std::string& k) { return t_.get(k); }
+  [[noreturn]] void fail(const toml::node& n, const std::string& msg) const {
+    throw ScenarioError(file_ + ":" + std::to_string(n.source().begin.line) + ": " + msg);
+  }
+  [[noreturn]] void fail_here(const std::string& msg) const { fail(t_, msg); }
+
+private:
+  const toml::node* get(const std::string& k) {
+    asked_.insert(k);
+    return t_.get(k);
+  }
+  const toml::table& t_;
+  std::string where_;
+  const std::string& file_;
+  std::set<std::string> asked_;
+};
+
+const toml::table& sub(const toml::table& root, const std::string& k, const std::string& file,
+                       bool required) {
+  static const toml::table empty;
+  const toml::node* n = root.get(k);
+  if (!n) {
+    if (required) throw ScenarioError(file + ":1: the file needs a [" + k + "] table");
+    return empty;
+  }
+  if (!n->is_table())
+    throw ScenarioError(file + ":" + std::to_string(n->source().begin.line) + ": '" + k +
+                        "' must be a table, written [" + k + "]");
+  return *n->as_table();
+}
+
+void read_specimen(Table& t, TriaxialScenario& s) {
+  SpecimenSpec& p = s.specimen;
+  s.specimen_file = t.choice("file", "", {});
+  s.save_file = t.choice("save", "", {});
+  p.shape = t.choice("shape", "cylinder", {"cylinder", "cuboid"}) == "cylinder"
+                ? SpecimenShape::Cylinder
+                : SpecimenShape::Cuboid;
+  p.count = std::size_t(t.integer("count", long(p.count), 2));
+  p.aspect = t.positive("aspect", p.aspect);
+  p.depth_ratio = t.positive("depth_ratio", p.depth_ratio);
+  p.seed = std::uint64_t(t.integer("seed", long(p.seed), 0));
+  p.density = t.positive("density", p.density);
+  p.locked_stress = t.positive("locked_stress", p.locked_stress);
+  p.gap_ratio = t.positive("gap_ratio", p.gap_ratio);
+  p.overlap_ratio = t.positive("overlap_ratio", p.overlap_ratio);
+  p.max_steps = std::uint64_t(t.integer("max_steps", long(p.max_steps), 1));
+  const double scale = t.positive("grade_scale", 1.0);
+  const std::vector<double> radius = t.numbers("radius"), frac = t.numbers("fraction");
+  if (t.has("radius") != t.has("fraction"))
+    t.fail_here("[specimen]: give both 'radius' and 'fraction' grades");
+  if (!radius.empty()) {
+    if (radius.size() != frac.size())
+      t.fail(*t.node("fraction"), "'fraction' in [specimen] needs one value per 'radius' grade");
+    for (double r : radius)
+      if (!(r > 0)) t.fail(*t.node("radius"), "'radius' grades in [specimen] must be > 0");
+    for (double f : frac)
+      if (!(f >= 0)) t.fail(*t.node("fraction"), "'fraction' in [specimen] must be >= 0");
+    p.grades = {radius, frac};
+    for (auto& r : p.grades.radius)
+      r *= scale;
+  } else {
+    p.grades = thesis_fig2_grades(scale);
+  }
+  t.finish();
+}
+
+void read_bond(Table& t, TriaxialSpec& ts, const SpecimenSpec& sp) {
+  std::vector<std::string> models;
+  for (std::size_t k = 0; k < kBondModelCount; ++k)
+    models.push_back(bond_model_name(k));
+  ts.model = t.choice("model", "new_bond", models);
+  BondParams& b = ts.bond;
+  b.name = "matrix";
+  // Stiffness: given directly, or from Eq. 6 with E_c (and k_r) and the grades' mean radius.
+  if (t.has("E_c")) {
+    if (t.has("kn")) t.fail(*t.node("kn"), "[bond]: give either 'kn' or 'E_c' (Eq. 6), not both");
+    double rs = 0, fs = 0;
+    for (std::size_t k = 0; k < sp.grades.radius.size(); ++k)
+      rs += sp.grades.radius[k] * sp.grades.fraction[k], fs += sp.grades.fraction[k];
+    const double R = rs / fs;
+    b.kn = calib::normal_stiffness(t.positive("E_c", 0), R);
+    b.ks = calib::shear_stiffness(b.kn, t.positive("k_r", 1.0));
+  } else {
+    b.kn = t.positive("kn", 1.516e9);
+    b.ks = t.non_negative("ks", b.kn);
+  }
+  b.beta_n = t.non_negative("damping_normal", 0);
+  b.beta_s = t.non_negative("damping_shear", 0);
+  b.phi_nt = t.non_negative("phi_nt", 0.32e5);
+  b.phi_s = t.non_negative("phi_s", 0.9e5);
+  b.tan_phi1 = t.non_negative("tan_phi1", 0.27);
+  b.tan_phi2 = t.non_negative("tan_phi2", 1.7);
+  b.phi_ncr = t.non_negative("phi_ncr", 2.1e5);
+  b.tan_phi_r = t.non_negative("tan_phi_r", 0.3);
+  b.residual_single_friction = t.choice("residual", "eq5", {"eq5", "single"}) == "single";
+  b.radius_multiplier = t.positive("radius_multiplier", 1.0);
+  b.kn_bar = t.non_negative("kn_bar", 0);
+  b.ks_bar = t.non_negative("ks_bar", 0);
+  b.sigma_bar = t.non_negative("sigma_bar", 0);
+  b.tau_bar = t.non_negative("tau_bar", 0);
+  if (ts.model == "parallel_bond" && !(b.kn_bar > 0 && b.sigma_bar > 0 && b.tau_bar > 0))
+    t.fail_here("[bond]: parallel_bond needs kn_bar, sigma_bar and tau_bar > 0");
+  t.finish();
+}
+
+void read_test(Table& t, TriaxialScenario& s) {
+  TriaxialSpec& p = s.test;
+  p.path = t.choice("path", "compression", {"compression", "uniaxial"}) == "compression"
+               ? TriaxialPath::Compression
+               : TriaxialPath::Uniaxial;
+  p.sigma3 = t.non_negative("sigma3", p.path == TriaxialPath::Compression ? 5e6 : 0);
+  if (p.path == TriaxialPath::Compression && !(p.sigma3 > 0))
+    t.fail(*t.node("sigma3"),
+           "'sigma3' in [test] must be > 0 for a compression test (or path = \"uniaxial\")");
+  s.confinements = t.numbers("confinements");
+  for (double c : s.confinements)
+    if (!(c >= 0)) t.fail(*t.node("confinements"), "'confinements' in [test] must be >= 0 (Pa)");
+  p.grain_friction = t.non_negative("grain_friction", p.grain_friction);
+  p.wall_stiffness_ratio = t.positive("wall_stiffness_ratio", p.wall_stiffness_ratio);
+  p.mass_scale = t.positive("mass_scale", p.mass_scale);
+  p.local_damping = t.non_negative("local_damping", p.local_damping);
+  if (p.local_damping >= 1)
+    t.fail(*t.node("local_damping"), "'local_damping' in [test] must be < 1");
+  p.safety_factor = t.fraction("safety_factor", p.safety_factor);
+  p.strain_per_step = t.positive("strain_per_step", p.strain_per_step);
+  p.strain_rate = t.non_negative("strain_rate", 0);
+  p.stop_fraction = t.fraction("stop_fraction", p.stop_fraction);
+  p.post_peak_strain = t.non_negative("post_peak_strain", p.post_peak_strain);
+  p.max_strain = t.positive("max_strain", p.max_strain);
+  p.consolidation_tolerance = t.fraction("consolidation_tolerance", p.consolidation_tolerance);
+  p.max_consolidation_steps =
+      std::uint64_t(t.integer("max_consolidation_steps", long(p.max_consolidation_steps), 1));
+  p.record_every = std::uint64_t(t.integer("record_every", long(p.record_every), 1));
+  p.threads = int(t.integer("threads", 0, 0));
+  s.specimen.threads = p.threads;
+  t.finish();
+}
+
+} // namespace
+
+TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::string& file) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(file + ":" + std::to_string(e.source().begin.line) + ": " +
+                        std::string(e.description()));
+  }
+  TriaxialScenario s;
+  s.path = file;
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "title" && key != "specimen" && key != "bond" && key != "test")
+      throw ScenarioError(file + ":" + std::to_string(v.source().begin.line) + ": unknown key '" +
+                          key + "' (expected one of: title, specimen, bond, test)");
+  }
+  if (const toml::node* t = root.get("title")) {
+    if (!t->is_string())
+      throw ScenarioError(file + ":" + std::to_string(t->source().begin.line) +
+                          ": 'title' must be a string");
+    s.title = t->value<std::string>().value();
+  }
+  Table spec(sub(root, "specimen", file, true), "[specimen]", file);
+  read_specimen(spec, s);
+  Table test(sub(root, "test", file, false), "[test]", file);
+  read_test(test, s);
+  Table bond(sub(root, "bond", file, true), "[bond]", file);
+  read_bond(bond, s.test, s.specimen);
+  // Paths of specimen files are relative to the scenario.
+  const auto dir = std::filesystem::path(file).parent_path();
+  auto resolve = [&](std::string& p) {
+    if (!p.empty() && std::filesystem::path(p).is_relative()) p = (dir / p).string();
+  };
+  resolve(s.specimen_file);
+  resolve(s.save_file);
+  return s;
+}
+
+TriaxialScenario load_triaxial_scenario(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw ScenarioError(path + ": cannot open the scenario file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_triaxial_scenario(ss.str(), path);
+}
+
+Specimen scenario_specimen(const TriaxialScenario& s) {
+  if (!s.specimen_file.empty() && std::filesystem::exists(s.specimen_file + ".json"))
+    return load_specimen(s.specimen_file);
+  Specimen sp = make_specimen(s.specimen);
+  const std::string save = !s.save_file.empty() ? s.save_file : s.specimen_file;
+  if (!save.empty()) {
+    std::filesystem::create_directories(std::filesystem::path(save).parent_path());
+    save_specimen(sp, save);
+  }
+  return sp;
+}
+
+} // namespace rl

@@ -1,0 +1,31 @@
+// Triaxial scenario files (TOML) -> a specimen (generated or loaded), a bond model with its
+// parameters and a triaxial test. Every key is checked like scenario.cpp does: unknown keys,
+// wrong types and nonsensical values stop with file:line: message. docs/TRIAXIAL.md lists them.
+#pragma once
+
+#include "lab/specimen.hpp"
+#include "lab/triaxial.hpp"
+#include "scenario/scenario.hpp"
+
+#include <string>
+#include <vector>
+
+namespace rl {
+
+struct TriaxialScenario {
+  std::string path, title;
+  SpecimenSpec specimen;
+  std::string specimen_file; // load this specimen (stem, relative to the scenario) if set...
+  std::string save_file;     // ... or generate it and save it here if set
+  TriaxialSpec test;
+  std::vector<double> confinements; // sigma_3 values of an envelope (Pa)
+};
+
+TriaxialScenario load_triaxial_scenario(const std::string& path);
+TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::string& source_name);
+
+// The specimen of a scenario: loaded from specimen_file if it exists, else generated (and
+// saved to save_file if given).
+Specimen scenario_specimen(const TriaxialScenario& s);
+
+} // namespace rl
