@@ -248,6 +248,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     opt.gravity = r.vec3("gravity", opt.gravity);
     opt.local_damping = r.non_negative("local_damping", 0);
     if (opt.local_damping >= 1) r.fail(*t->get("local_damping"), "'local_damping' must be in [0, 1)");
+    opt.background_damping = r.non_negative("background_damping", 0);
     opt.skin = r.positive("skin", 0);
     opt.max_overlap_ratio = r.positive("max_overlap_ratio", opt.max_overlap_ratio);
     opt.threads = int(r.integer("threads", 0));

@@ -47,4 +47,12 @@ inline Vec3 rotate_shear_into_plane(const Vec3& fs, const Vec3& n, const Vec3& w
   return t2 > 0 ? t * std::sqrt(mag2 / t2) : Vec3{};
 }
 
+// Energy dissipated by Coulomb slip over one step: -1/2 (F_old + F_new) . v_s dt (work the
+// elastic shear force on j does on the relative motion) minus the change of its stored energy
+// (|F_new|^2 - |F_old|^2) / (2 k_s). Identically zero for a sticking contact.
+inline double slip_dissipation(const Vec3& fs_old, const Vec3& fs_new, const Vec3& vs, double ks, double dt) {
+  if (!(ks > 0)) return -0.5 * dot(fs_old + fs_new, vs) * dt;
+  return -0.5 * dot(fs_old + fs_new, vs) * dt - (norm2(fs_new) - norm2(fs_old)) / (2 * ks);
+}
+
 } // namespace rl

@@ -23,16 +23,19 @@ struct LinearContact {
 
     r.fn = p.kn * k.overlap;
     // Incremental shear: turn the old force with the contact, add k_s du_s.
-    Vec3 fs = rotate_shear_into_plane(h.shear, k.n, k.w_twist, k.dt) - vs * (p.ks * k.dt);
+    const Vec3 fs_old = rotate_shear_into_plane(h.shear, k.n, k.w_twist, k.dt);
+    Vec3 fs = fs_old - vs * (p.ks * k.dt);
     const double fs_max = p.mu * r.fn;
     const double fs2 = norm2(fs);
     r.de_fric = 0;
     r.sliding = false;
     if (fs2 > fs_max * fs_max) {
-      // Slip: the strain energy above the Coulomb limit is dissipated by friction.
-      r.de_fric = p.ks > 0 ? (fs2 - fs_max * fs_max) / (2 * p.ks) : 0;
       fs *= fs_max / std::sqrt(fs2);
       r.sliding = true;
+      // Friction dissipates the work the shear force does on the pair over the step (trapezoid
+      // against the half-step slip velocity, like the dashpots) minus what its spring stores:
+      // zero while sticking, and consistent with the leapfrog's kinetic-energy bookkeeping.
+      r.de_fric = slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
     }
     h.shear = fs;
 

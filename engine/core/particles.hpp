@@ -12,6 +12,7 @@ namespace rl {
 enum ParticleFlag : std::uint8_t {
   kFixedTranslation = 1, // position prescribed (velocity kept constant, forces ignored)
   kFixedRotation = 2,    // angular velocity kept constant
+  kClumpMember = 4,      // moved by its rigid clump (body/clumps.hpp)
 };
 
 struct Particles {

@@ -2,6 +2,7 @@
 // builder; the Simulation takes it over.
 #pragma once
 
+#include "body/clumps.hpp"
 #include "bond/bond.hpp"
 #include "boundary/wall.hpp"
 #include "core/material.hpp"
@@ -15,6 +16,7 @@ struct SceneOptions {
   int dim = 3;                  // 3: spheres; 2: discs of unit thickness in the x-y plane
   Vec3 gravity{0, 0, -9.81};    // m/s^2
   double local_damping = 0;     // PFC local non-viscous damping alpha (F_d = -alpha |F| sign v)
+  double background_damping = 0; // 1/s: viscous drag F = -gamma m v, T = -gamma I w (also stops free spin)
   double time_step = 0;         // s; 0: safety_factor x critical
   double safety_factor = 0.3;   // of the critical step (see timestep.hpp)
   double skin = 0;              // Verlet skin, m; 0: 0.2 x the smallest radius... (see Simulation)
@@ -29,6 +31,7 @@ struct Scene {
   std::vector<Wall> walls;
   std::vector<BondParams> bond_groups; // parameter groups the bonds refer to
   BondList bonds;                      // bonds present at the start (e.g. a loaded specimen)
+  Clumps clumps;                       // rigid bodies; their members are flagged particles
 };
 
 } // namespace rl

@@ -106,6 +106,14 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
     B.torque_i.assign(B.size(), Vec3{});
     B.torque_j.assign(B.size(), Vec3{});
   }
+  {
+    const Clumps& K = scene_.clumps;
+    if (K.size() > 0 && opt.dim != 3) throw SceneError("clumps need dimension 3");
+    if (K.size() > 0 && K.first.size() != K.size() + 1) throw SceneError("clumps: inconsistent member lists");
+    for (std::uint32_t m : K.members)
+      if (m >= P.size() || !(P.flags[m] & kClumpMember)) throw SceneError("clumps: a member is not a clump particle");
+  }
+  clump_acc_.assign(scene_.clumps.size(), Vec3{});
   acc_prev_.assign(P.size(), Vec3{});
   alpha_prev_.assign(P.size(), Vec3{});
   wall_contacts_.resize(scene_.walls.size());
@@ -177,7 +185,7 @@ void Simulation::compute_critical_dt(bool initial) {
   }
   double best = 1e300;
   for (std::size_t i = 0; i < n; ++i) {
-    if (P.flags[i] & kFixedTranslation) continue;
+    if (P.flags[i] & (kFixedTranslation | kClumpMember)) continue;
     const auto m = std::size_t(P.material[i]);
     const double r2 = P.radius[i] * P.radius[i];
     const double k_t = std::max(kt[i], kmax_n[m]);
@@ -185,6 +193,21 @@ void Simulation::compute_critical_dt(bool initial) {
     double d = std::sqrt(P.mass[i] / k_t);
     if (k_r > 0 && !(P.flags[i] & kFixedRotation)) d = std::min(d, std::sqrt(P.inertia[i] / k_r));
     best = std::min(best, d);
+  }
+  // A clump: its whole mass against the sum of its members' contact stiffnesses, and its smallest
+  // moment of inertia against that stiffness at the largest lever arm.
+  const Clumps& K = scene_.clumps;
+  for (std::size_t c = 0; c < K.size(); ++c) {
+    double ksum = 0, reach = 0, kmax = 0;
+    for (std::uint32_t e = K.first[c]; e < K.first[c + 1]; ++e) {
+      const auto m = K.members[e];
+      ksum += kt[m];
+      kmax = std::max(kmax, kmax_n[std::size_t(P.material[m])]);
+      reach = std::max(reach, norm(K.offset[e]) + P.radius[m]);
+    }
+    ksum = std::max(ksum, kmax);
+    const double imin = std::min({K.inertia[c].x, K.inertia[c].y, K.inertia[c].z});
+    best = std::min({best, std::sqrt(K.mass[c] / ksum), std::sqrt(imin / (ksum * reach * reach))});
   }
   if (initial) dt_critical_ = best;
   dt_critical_now_ = best;
@@ -477,6 +500,7 @@ void Simulation::integrate_stage() {
   const double dt = dt_;
   const Vec3 g = scene_.options.gravity;
   const double alpha = scene_.options.local_damping;
+  const double gamma = scene_.options.background_damping;
   const bool two_d = scene_.options.dim == 2;
   const bool first = !started_;
   const std::size_t nb = blocks_of(n);
@@ -500,27 +524,38 @@ void Simulation::integrate_stage() {
       Vec3 f = P.force[i];
       Vec3 t = P.torque[i];
       if (two_d) f.z = 0, t.x = 0, t.y = 0;
+      if (P.flags[i] & kClumpMember) continue; // moved by its clump
       if (!(P.flags[i] & kFixedTranslation)) {
         const double m = P.mass[i];
         Vec3 v_old = P.vel[i];
         Vec3 ft = f + g * m;
         if (alpha > 0) ft += damp(ft, v_old);
+        const Vec3 drag = v_old * (-gamma * m);
+        ft += drag;
         const Vec3 a = ft * P.inv_mass[i];
         if (first) v_old -= a * (0.5 * dt); // initial v(0) -> v(-dt/2)
         const Vec3 v_new = v_old + a * dt;
         acc_prev_[i] = a;
-        if (alpha > 0) out[0] -= dot(damp(f + g * m, P.vel[i]), (v_old + v_new) * 0.5) * dt;
+        if (alpha > 0 || gamma > 0) {
+          const Vec3 fd = (alpha > 0 ? damp(f + g * m, P.vel[i]) : Vec3{}) + drag;
+          out[0] -= dot(fd, (v_old + v_new) * 0.5) * dt;
+        }
         P.vel[i] = v_new;
       }
       if (!(P.flags[i] & kFixedRotation)) {
         Vec3 w_old = P.omega[i];
         Vec3 tt = t;
         if (alpha > 0) tt += damp(t, w_old);
+        const Vec3 tdrag = w_old * (-gamma * P.inertia[i]);
+        tt += tdrag;
         const Vec3 aw = tt * P.inv_inertia[i];
         if (first) w_old -= aw * (0.5 * dt);
         const Vec3 w_new = w_old + aw * dt;
         alpha_prev_[i] = aw;
-        if (alpha > 0) out[0] -= dot(damp(t, P.omega[i]), (w_old + w_new) * 0.5) * dt;
+        if (alpha > 0 || gamma > 0) {
+          const Vec3 td = (alpha > 0 ? damp(t, P.omega[i]) : Vec3{}) + tdrag;
+          out[0] -= dot(td, (w_old + w_new) * 0.5) * dt;
+        }
         P.omega[i] = w_new;
       }
       P.pos[i] += P.vel[i] * dt;
@@ -582,6 +617,7 @@ void Simulation::step() {
   if (!scene_.bonds.i.empty()) bond_stage();
   if (!scene_.walls.empty()) wall_stage();
   integrate_stage();
+  if (scene_.clumps.size() > 0) clump_stage();
   if (!scene_.walls.empty()) move_walls();
   time_ += dt_;
   ++step_;
@@ -612,6 +648,7 @@ Ledger Simulation::ledger() const {
   for (std::size_t b = 0; b < nb; ++b) {
     double kt = 0, kr = 0, pot = 0;
     for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+      if (P.flags[i] & kClumpMember) continue; // counted with its clump
       const Vec3 v = velocity(i), w = angular_velocity(i);
       kt += 0.5 * P.mass[i] * norm2(v);
       kr += 0.5 * P.inertia[i] * norm2(w);
@@ -625,6 +662,14 @@ Ledger Simulation::ledger() const {
     L.kinetic_rotation += buf[3 * b + 1];
     L.potential += buf[3 * b + 2];
   }
+  const Clumps& K = scene_.clumps;
+  for (std::size_t c = 0; c < K.size(); ++c) {
+    const Vec3 v = clump_velocity(c);
+    const Vec3 Lm = started_ ? K.ang_mom[c] - K.torque[c] * (0.5 * dt_) : K.ang_mom[c];
+    L.kinetic_translation += 0.5 * K.mass[c] * norm2(v);
+    L.kinetic_rotation += 0.5 * dot(K.omega(c, Lm), Lm);
+    L.potential -= K.mass[c] * dot(g, K.pos[c] - K.vel[c] * back);
+  }
   return L;
 }
 
@@ -634,6 +679,83 @@ std::size_t Simulation::touching_contacts() const {
   for (const auto& w : wall_contacts_)
     for (auto t : w.touching) c += t;
   return c;
+}
+
+Vec3 Simulation::clump_velocity(std::size_t c) const {
+  const Clumps& K = scene_.clumps;
+  return started_ ? K.vel[c] - clump_acc_[c] * (0.5 * dt_) : K.vel[c];
+}
+
+Vec3 Simulation::clump_angular_velocity(std::size_t c) const {
+  const Clumps& K = scene_.clumps;
+  return K.omega(c, started_ ? K.ang_mom[c] - K.torque[c] * (0.5 * dt_) : K.ang_mom[c]);
+}
+
+// Rigid clumps. Forces on the members (contacts, bonds, walls: already in P.force/P.torque) are
+// summed into each body with gravity; translation is leapfrog as for particles; rotation is a
+// leapfrog on the angular momentum L, with the orientation advanced by the angular velocity
+// evaluated at the half-step orientation (second order; bounded energy error for free rotation).
+void Simulation::clump_stage() {
+  Timer timer(times_.clumps);
+  auto& P = scene_.particles;
+  Clumps& K = scene_.clumps;
+  const double dt = dt_, alpha = scene_.options.local_damping;
+  const Vec3 g = scene_.options.gravity;
+  const bool first = step_ == 0; // v(0) -> v(-dt/2), as for particles
+  auto damp = [alpha](const Vec3& f, const Vec3& v) {
+    Vec3 d;
+    for (int a = 0; a < 3; ++a) d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
+    return d;
+  };
+  double disp2 = max_disp2_, local = 0;
+  for (std::size_t c = 0; c < K.size(); ++c) {
+    Vec3 F = g * K.mass[c], T{};
+    for (std::uint32_t e = K.first[c]; e < K.first[c + 1]; ++e) {
+      const auto m = K.members[e];
+      F += P.force[m];
+      T += cross(P.pos[m] - K.pos[c], P.force[m]) + P.torque[m];
+    }
+    if (alpha > 0) {
+      const Vec3 fd = damp(F, K.vel[c]), td = damp(T, K.omega(c));
+      F += fd;
+      T += td;
+      local -= (dot(fd, K.vel[c]) + dot(td, K.omega(c))) * dt;
+    }
+    const Vec3 a = F / K.mass[c];
+    if (first) {
+      K.vel[c] -= a * (0.5 * dt);
+      K.ang_mom[c] -= T * (0.5 * dt);
+    }
+    K.vel[c] += a * dt;
+    K.ang_mom[c] += T * dt;
+    K.force[c] = F;
+    K.torque[c] = T;
+    clump_acc_[c] = a;
+    // Orientation: w at the current orientation, then at the half-step orientation.
+    const Quat q0 = K.orientation[c];
+    const Vec3 w1 = K.omega(c);
+    K.orientation[c] = normalized(quat_from_rotation_vector(w1 * (0.5 * dt)) * q0);
+    const Vec3 w_half = K.omega(c);
+    K.orientation[c] = normalized(quat_from_rotation_vector(w_half * dt) * q0);
+    K.pos[c] += K.vel[c] * dt;
+    const Vec3 alpha_w = K.omega(c, T);
+    for (std::uint32_t e = K.first[c]; e < K.first[c + 1]; ++e) {
+      const auto m = K.members[e];
+      const Vec3 r = rotate(K.orientation[c], K.offset[e]);
+      P.pos[m] = K.pos[c] + r;
+      P.vel[m] = K.vel[c] + cross(w_half, r);
+      P.omega[m] = w_half;
+      acc_prev_[m] = a;
+      alpha_prev_[m] = alpha_w;
+      disp2 = std::max(disp2, norm2(P.pos[m] - pos_at_build_[m]));
+    }
+    if (!finite(K.pos[c]) || !finite(K.ang_mom[c]))
+      throw InstabilityError("non-finite state (NaN/Inf) of clump " + std::to_string(c) + " at step " +
+                             std::to_string(step_) + ": time step " + fmt_g(dt_) + " s, current critical step " +
+                             fmt_g(dt_critical_now_) + " s");
+  }
+  acc_.dissipated_local += local;
+  max_disp2_ = disp2;
 }
 
 void Simulation::index_bonds() {

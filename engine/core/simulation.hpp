@@ -40,7 +40,7 @@ struct WallContacts {
 };
 
 struct StageTimes { // seconds spent per stage, cumulative
-  double search = 0, contacts = 0, bonds = 0, walls = 0, integrate = 0;
+  double search = 0, contacts = 0, bonds = 0, walls = 0, integrate = 0, clumps = 0;
 };
 
 class Simulation {
@@ -90,6 +90,10 @@ public:
   std::size_t bond_contacts(double gap_tolerance, std::uint8_t model, std::uint16_t group,
                             BondFamily family = BondFamily::Matrix);
   const BondList& bonds() const { return scene_.bonds; }
+  const Clumps& clumps() const { return scene_.clumps; }
+  // A clump's velocity and angular velocity at the ledger time (see velocity()).
+  Vec3 clump_velocity(std::size_t c) const;
+  Vec3 clump_angular_velocity(std::size_t c) const;
   const std::vector<Crack>& cracks() const { return cracks_; }
   double skin() const { return skin_; }
 
@@ -103,6 +107,7 @@ private:
   void contact_stage();
   void wall_stage();
   void bond_stage();
+  void clump_stage();
   void index_bonds();
   void integrate_stage();
   void move_walls();
@@ -122,6 +127,7 @@ private:
   std::vector<Crack> cracks_;
   std::vector<Vec3> pos_at_build_;
   std::vector<Vec3> acc_prev_, alpha_prev_;       // accelerations of the last step (dashpot velocity estimate)
+  std::vector<Vec3> clump_acc_;                   // clumps: acceleration of the last step
   std::vector<double> wall_shift_;               // wall motion since the last build
   double skin_ = 0;
   double dt_ = 0, dt_critical_ = 0, dt_critical_now_ = 0;

@@ -11,7 +11,7 @@ struct Ledger {
   double potential = 0;           // gravity: -sum m g.x (body work E_b of Eq. 5 as stored energy)
   double dissipated_viscous = 0;  // contact dashpots (Eqs. 8-9), cumulative
   double dissipated_friction = 0; // Coulomb slip, cumulative
-  double dissipated_local = 0;    // local non-viscous damping, cumulative
+  double dissipated_local = 0;    // local non-viscous and background damping, cumulative
   double dissipated_bond = 0;     // strain energy released by bond breakage, cumulative
   double wall_work = 0;           // work done on the particles by moving walls, cumulative
 

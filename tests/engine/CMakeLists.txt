@@ -2,6 +2,7 @@ add_executable(test_engine
   test_contact_linear.cpp
   test_walls.cpp
   test_bonds.cpp
+  test_clumps.cpp
   test_neighbour_list.cpp
   test_simulation.cpp
   test_scenario.cpp

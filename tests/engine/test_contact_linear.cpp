@@ -43,12 +43,12 @@ TEST(LinearContact, IncrementalShearOpposesRelativeSlipAndIsCappedByCoulomb) {
   EXPECT_NEAR(r.force.x, -0.5, 1e-12);
   EXPECT_FALSE(r.sliding);
   EXPECT_DOUBLE_EQ(r.de_fric, 0.0);
-  // A large slip: trial |F_s| = 0.5 + 500 N > mu F_n = 50 N, capped; the excess strain energy is
-  // dissipated: (F_trial^2 - (mu F_n)^2) / (2 ks).
+  // A large slip: trial |F_s| = 0.5 + 500 N > mu F_n = 50 N, capped. Dissipated: the work of the
+  // shear force on the slip, trapezoid (0.5 + 50)/2 N over 1 mm, less the spring energy gained.
   dispatch_contact(0, kin(1e-4, {1.0, 0, 0}), p, h, r);
   EXPECT_TRUE(r.sliding);
   EXPECT_NEAR(r.force.x, -50.0, 1e-9);
-  EXPECT_NEAR(r.de_fric, (500.5 * 500.5 - 50.0 * 50.0) / (2 * 5e5), 1e-12);
+  EXPECT_NEAR(r.de_fric, 0.5 * (0.5 + 50.0) * 1e-3 - (50.0 * 50.0 - 0.5 * 0.5) / (2 * 5e5), 1e-12);
 }
 
 TEST(LinearContact, DashpotIsCriticalRatioTimesCriticalDamping) {
