@@ -122,11 +122,18 @@ Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name,
         t0 = std::chrono::steady_clock::now();
         const std::vector<Eigen::Vector3d> u =
             spherical_parameterization(r.mesh, Eigen::Vector3d::Zero());
+        t0 = std::chrono::steady_clock::now();
         const ShModel c = fit_cartesian_lsq(u, r.mesh.vertices, L);
         const double t3 = seconds_since(t0);
         r.comparison.push_back(evaluate_fit(c, r.mesh, r.mesh_mass, rc,
                                             "Cartesian least squares on a sphere map (Eq. 17)"));
         r.comparison.back().seconds = t3;
+        t0 = std::chrono::steady_clock::now();
+        const ShModel cq = fit_cartesian_quadrature(r.mesh, u, SphereGrid(nt, 2 * nt), L);
+        const double t4 = seconds_since(t0);
+        r.comparison.push_back(
+            evaluate_fit(cq, r.mesh, r.mesh_mass, rc, "Cartesian quadrature on a sphere map"));
+        r.comparison.back().seconds = t4;
       } catch (const GeometryError& e) {
         FitQuality q;
         q.method = std::string("Cartesian fit not possible: ") + e.what();
@@ -147,12 +154,22 @@ Reconstruction reconstruct_mesh(TriMesh mesh, const std::string& name,
     } catch (const GeometryError& e) {
       throw GeometryError(why.str() + "; the Cartesian SH form needs a sphere map: " + e.what());
     }
+    // Quadrature on the sphere map (default), with the thesis's least squares for comparison.
+    const int nt = opt.quad_n_theta > 0 ? opt.quad_n_theta : std::max(128, 4 * (L + 1));
     auto t0 = std::chrono::steady_clock::now();
-    r.model = fit_cartesian_lsq(u, r.mesh.vertices, L);
+    r.model = fit_cartesian_quadrature(r.mesh, u, SphereGrid(nt, 2 * nt), L);
     const double t = seconds_since(t0);
-    r.quality = evaluate_fit(r.model, r.mesh, r.mesh_mass, rc,
-                             "Cartesian least squares on a sphere map (Eq. 17)");
+    r.quality =
+        evaluate_fit(r.model, r.mesh, r.mesh_mass, rc, "Cartesian quadrature on a sphere map");
     r.quality.seconds = t;
+    if (opt.compare) {
+      t0 = std::chrono::steady_clock::now();
+      const ShModel lsq = fit_cartesian_lsq(u, r.mesh.vertices, L);
+      const double t1 = seconds_since(t0);
+      r.comparison.push_back(evaluate_fit(lsq, r.mesh, r.mesh_mass, rc,
+                                          "Cartesian least squares on a sphere map (Eq. 17)"));
+      r.comparison.back().seconds = t1;
+    }
   }
   r.sh_mass = sh_mass_properties(r.model);
   return r;

@@ -77,6 +77,23 @@ std::vector<double> RayCaster::hits(const Eigen::Vector3d& o, const Eigen::Vecto
   return out;
 }
 
+bool RayCaster::any_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, int& face,
+                        Eigen::Vector3d& point) const {
+  const K::Ray_3 ray(K::Point_3(o.x(), o.y(), o.z()), K::Vector_3(d.x(), d.y(), d.z()));
+  const auto hit = impl_->tree.any_intersection(ray);
+  if (!hit) return false;
+  K::Point_3 p;
+  if (const K::Point_3* pp = boost::get<K::Point_3>(&hit->first))
+    p = *pp;
+  else if (const K::Segment_3* sg = boost::get<K::Segment_3>(&hit->first))
+    p = sg->source();
+  else
+    return false;
+  face = static_cast<int>(hit->second - impl_->tris.cbegin());
+  point = Eigen::Vector3d(p.x(), p.y(), p.z());
+  return true;
+}
+
 double RayCaster::squared_distance(const Eigen::Vector3d& p) const {
   return impl_->tree.squared_distance(K::Point_3(p.x(), p.y(), p.z()));
 }

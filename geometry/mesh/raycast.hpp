@@ -24,6 +24,9 @@ public:
   // the mesh size) are one hit: a ray through an edge or vertex touches several triangles.
   std::vector<double> hits(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const;
   double squared_distance(const Eigen::Vector3d& p) const;
+  // Any crossing of the ray: the face index and the point; false when the ray misses.
+  bool any_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, int& face,
+               Eigen::Vector3d& point) const;
   double size() const { return size_; } // bounding-box diagonal
 
 private:

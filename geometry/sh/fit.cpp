@@ -152,6 +152,47 @@ ShModel fit_radial_quadrature(const SphereGrid& g, const std::vector<double>& r,
   return m;
 }
 
+ShModel fit_cartesian_quadrature(const TriMesh& mesh, const std::vector<Eigen::Vector3d>& u,
+                                 const SphereGrid& g, int degree) {
+  if (u.size() != mesh.vertices.size())
+    throw GeometryError("Cartesian quadrature fit: sphere map size mismatch");
+  TriMesh sphere{u, mesh.faces};
+  const RayCaster rc(sphere);
+  std::vector<double> xyz[3] = {std::vector<double>(g.size()), std::vector<double>(g.size()),
+                                std::vector<double>(g.size())};
+  bool missed = false;
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(g.size()); ++i) {
+    int f = -1;
+    Eigen::Vector3d p;
+    if (!rc.any_hit(Eigen::Vector3d::Zero(), g.direction(i), f, p)) {
+#pragma omp atomic write
+      missed = true;
+      continue;
+    }
+    // Barycentric coordinates of the hit in the flat triangle (u_a, u_b, u_c).
+    const auto& t = mesh.faces[f];
+    const Eigen::Vector3d a = u[t[0]], b = u[t[1]], c = u[t[2]];
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double inv = 1.0 / n.squaredNorm();
+    const double lb = (p - a).cross(c - a).dot(n) * inv, lc = (b - a).cross(p - a).dot(n) * inv;
+    const Eigen::Vector3d x =
+        (1 - lb - lc) * mesh.vertices[t[0]] + lb * mesh.vertices[t[1]] + lc * mesh.vertices[t[2]];
+    for (int k = 0; k < 3; ++k)
+      xyz[k][i] = x[k];
+  }
+  if (missed)
+    throw GeometryError(
+        "Cartesian quadrature fit: the sphere map has a gap (a grid ray hit no triangle)");
+  ShModel m;
+  m.degree = degree;
+  m.kind = ShKind::Cartesian;
+  m.a.resize(sh_count(degree), 3);
+  for (int k = 0; k < 3; ++k)
+    m.a.col(k) = fit_radial_quadrature(g, xyz[k], degree).a.col(0);
+  return m;
+}
+
 std::vector<double> vertex_solid_angles(const TriMesh& mesh) {
   std::vector<double> w(mesh.vertices.size(), 0.0);
   for (const auto& f : mesh.faces) {

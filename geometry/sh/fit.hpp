@@ -34,6 +34,13 @@ std::vector<double> cast_radii(const RayCaster& rc, const Eigen::Vector3d& centr
 // Projection by quadrature of grid samples r_i (grid.n_theta() > degree, n_phi > 2 degree).
 ShModel fit_radial_quadrature(const SphereGrid& g, const std::vector<double>& r, int degree);
 
+// Cartesian quadrature fit: the sphere map `u` (one unit vector per vertex, fold-free) turns the
+// mesh into a triangulated sphere; every grid direction lands in one spherical triangle, whose
+// barycentric coordinates interpolate the mesh position S(theta, phi); each coordinate is then
+// projected by quadrature like r. Samples the facets evenly, as the radial quadrature fit does.
+ShModel fit_cartesian_quadrature(const TriMesh& mesh, const std::vector<Eigen::Vector3d>& u,
+                                 const SphereGrid& g, int degree);
+
 // Solid angle each vertex of a closed mesh covers seen from the origin (one third of each
 // incident face's solid angle): the weights that unbias fit_radial_lsq.
 std::vector<double> vertex_solid_angles(const TriMesh& mesh);
