@@ -1,6 +1,7 @@
 #include "render/frame_renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -122,6 +123,10 @@ struct FrameRenderer::Impl {
   std::vector<Crack> cracks;
   std::optional<History> history;
   vtkSmartPointer<vtkUnstructuredGrid> reference;
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+  std::array<double, 6> box{inf, -inf, inf, -inf, inf, -inf}; // union of the frames' bounds
+  std::vector<SnapshotEntry> pvd;
+  std::string pvd_stamp;
   double grown_lo = std::numeric_limits<double>::infinity();
   double grown_hi = -std::numeric_limits<double>::infinity();
 
@@ -151,6 +156,21 @@ struct FrameRenderer::Impl {
       history = read_history(h);
       history_stamp = st;
     }
+  }
+
+  // Time of a snapshot from particles.pvd, for VTU files whose TIME field array cannot be read
+  // (VTK's XML reader needs NumberOfTuples on field-data arrays). 0 when not listed.
+  double pvd_time(const std::string& vtu) {
+    const std::string path = run_dir + "/particles.pvd";
+    if (auto st = file_stamp(path); st != pvd_stamp) {
+      pvd_stamp = st;
+      pvd.clear();
+      if (st != "missing") pvd = read_pvd(path);
+    }
+    const fs::path want = fs::absolute(vtu).lexically_normal();
+    for (const auto& e : pvd)
+      if (fs::absolute(e.vtu).lexically_normal() == want) return e.time;
+    return 0.0;
   }
 
   std::pair<double, double> range_for(double lo, double hi) {
@@ -196,9 +216,10 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
   auto grid =
       read_particles(vtu, o.field == Field::Displacement ? std::vector<std::string>{"displacement"}
                                                          : std::vector<std::string>{});
-  info.time = snapshot_time(grid, 0.0);
-  info.particles = static_cast<std::size_t>(grid->GetNumberOfPoints());
   I.load_run_files(vtu);
+  info.time = snapshot_time(grid, std::nan(""));
+  if (std::isnan(info.time)) info.time = I.pvd_time(vtu);
+  info.particles = static_cast<std::size_t>(grid->GetNumberOfPoints());
   const auto t_read = std::chrono::steady_clock::now();
   const SnapshotEntry files = companions_of(vtu, info.time);
 
@@ -216,8 +237,21 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     bounds[2 * k] -= max_r;
     bounds[2 * k + 1] += max_r;
   }
+  // The camera box: fixed (FrameOptions::bounds, a series sets it) or the union of the frames so
+  // far, so that the camera does not jump from frame to frame.
+  double box[6];
+  if (o.bounds) {
+    std::copy(o.bounds->begin(), o.bounds->end(), box);
+  } else {
+    const auto cb = camera_box(spheres);
+    for (int k = 0; k < 3; ++k) {
+      I.box[2 * k] = std::min(I.box[2 * k], cb[2 * k]);
+      I.box[2 * k + 1] = std::max(I.box[2 * k + 1], cb[2 * k + 1]);
+    }
+    std::copy(I.box.begin(), I.box.end(), box);
+  }
   double view_bounds[6];
-  std::copy(bounds, bounds + 6, view_bounds);
+  std::copy(box, box + 6, view_bounds);
   if (o.walls && !two_d) grow_bounds_by_walls(I.summary.walls, view_bounds);
 
   if (!I.ctx) I.ctx = std::make_unique<RenderContext>(o.width, o.height, o.backend);
@@ -268,7 +302,7 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
       // The section looks at the x–z plane through the centre unless the main view already does.
       const CameraPreset cut_cam =
           main_cam == CameraPreset::Front ? CameraPreset::Side : CameraPreset::Front;
-      const ViewMapping mc = fit_view(cut_ren, v_cut, W, H, bounds, cut_cam);
+      const ViewMapping mc = fit_view(cut_ren, v_cut, W, H, box, cut_cam);
       info.spheres_drawn +=
           add_spheres(cut_ren, cut_behind(spheres, mc.focal, mc.basis.dir), mc, {1.0, o.cull});
       add_caption(cut_ren,

@@ -6,6 +6,7 @@
 // no pictures (and keeps no FrameRenderer, or never calls it) does no VTK work at all.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +32,9 @@ struct FrameOptions {
   // that gets the widest tube). Unset: the range grows over the frames rendered so far (a series
   // render computes it over the whole series first and sets it).
   std::optional<std::pair<double, double>> range;
+  // Fixed camera box (xmin,xmax,ymin,ymax,zmin,zmax in m). Unset: the union of the particle
+  // bounds of the frames rendered so far (a series render sets it over the whole series).
+  std::optional<std::array<double, 6>> bounds;
   bool section = true; // displacement (3D): central section cut-away beside the whole specimen
   bool ghost = true;   // cracks/forces (3D): faded outer shell of the intact specimen
   bool walls = true;

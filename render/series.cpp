@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
 
@@ -17,22 +19,31 @@ namespace fs = std::filesystem;
 
 namespace rl::render {
 
-std::pair<double, double> series_range(const std::vector<SnapshotEntry>& snaps,
-                                       const FrameOptions& f) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+SeriesStats series_stats(const std::vector<SnapshotEntry>& snaps, const FrameOptions& f) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double lo = inf, hi = -inf;
+  std::array<double, 6> box{inf, -inf, inf, -inf, inf, -inf};
   vtkSmartPointer<vtkUnstructuredGrid> ref;
   if (f.field == Field::Displacement && !f.reference_vtu.empty())
     ref = read_particles(f.reference_vtu, {"id", "displacement"});
   for (const auto& s : snaps) {
+    auto g = read_particles(s.vtu, f.field == Field::Displacement
+                                       ? std::vector<std::string>{"displacement"}
+                                       : std::vector<std::string>{});
+    if (g->GetNumberOfPoints() > 0) {
+      const auto b = camera_box(spheres_of(g));
+      for (int k = 0; k < 3; ++k) {
+        box[2 * k] = std::min(box[2 * k], b[2 * k]);
+        box[2 * k + 1] = std::max(box[2 * k + 1], b[2 * k + 1]);
+      }
+    }
     switch (f.field) {
-    case Field::Displacement: {
-      auto g = read_particles(s.vtu, {"displacement"});
+    case Field::Displacement:
       for (double v : displacement_values(g, f.component, ref, s.vtu)) {
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       }
       break;
-    }
     case Field::Pressure: {
       const auto [a, b] = pressure_range(read_fluid(s.fluid));
       lo = std::min(lo, a);
@@ -44,12 +55,14 @@ std::pair<double, double> series_range(const std::vector<SnapshotEntry>& snaps,
       hi = std::max(hi, max_abs_normal_force(read_contacts(s.contacts)));
       break;
     case Field::Cracks:
-      return {0.0, 0.0};
+      break;
     }
   }
-  if (lo > hi) return {0.0, 0.0};
-  if (f.field == Field::Displacement && f.component == Component::Magnitude) lo = 0.0;
-  return {lo, hi};
+  SeriesStats st;
+  if (lo <= hi) st.range = {lo, hi};
+  if (f.field == Field::Displacement && f.component == Component::Magnitude) st.range.first = 0.0;
+  if (box[0] <= box[1]) st.bounds = box;
+  return st;
 }
 
 SeriesResult render_series(const std::string& run_dir, const SeriesOptions& so) {
@@ -73,7 +86,9 @@ SeriesResult render_series(const std::string& run_dir, const SeriesOptions& so) 
     fo.reference_vtu = all[static_cast<std::size_t>(so.reference_index)].vtu;
   }
   SeriesResult r;
-  if (!fo.range && fo.field != Field::Cracks) fo.range = series_range(snaps, fo);
+  const SeriesStats stats = series_stats(snaps, fo);
+  if (!fo.range && fo.field != Field::Cracks) fo.range = stats.range;
+  if (!fo.bounds && stats.bounds[0] < stats.bounds[1]) fo.bounds = stats.bounds;
   if (fo.range) r.range = *fo.range;
 
   FrameRenderer renderer(fo);

@@ -2,6 +2,7 @@
 // What `rocklab render <run-dir>` does.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,10 +33,14 @@ struct SeriesResult {
   double mean_frame_seconds = 0.0;
 };
 
-// Colour range of `field` over the given snapshots (no rendering): displacement min/max
-// (magnitude from 0), pressure min/max over the domains, forces 0..max |F_n|.
-std::pair<double, double> series_range(const std::vector<SnapshotEntry>& snapshots,
-                                       const FrameOptions& frame);
+// Over the given snapshots (no rendering): the colour range of the field — displacement min/max
+// (magnitude from 0), pressure min/max over the domains, forces 0..max |F_n| — and the box holding
+// every particle (radii included) for a camera that stays put.
+struct SeriesStats {
+  std::pair<double, double> range{0, 0};
+  std::array<double, 6> bounds{0, 0, 0, 0, 0, 0};
+};
+SeriesStats series_stats(const std::vector<SnapshotEntry>& snapshots, const FrameOptions& frame);
 
 SeriesResult render_series(const std::string& run_dir, const SeriesOptions& options);
 

@@ -1,5 +1,6 @@
 #include "render/scene/particles.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -35,6 +36,28 @@ SphereSet spheres_of(vtkUnstructuredGrid* grid) {
     s.r[i] = rad ? rad->GetComponent(i, 0) : 0.0;
   }
   return s;
+}
+
+std::array<double, 6> camera_box(const SphereSet& set) {
+  std::array<double, 6> box{0, 0, 0, 0, 0, 0};
+  const std::size_t n = set.size();
+  if (n == 0) return box;
+  double max_r = 0.0;
+  for (double r : set.r)
+    max_r = std::max(max_r, r);
+  const std::size_t cut = n < 500 ? 0 : n / 100;
+  std::vector<double> c(n);
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < n; ++i)
+      c[i] = set.xyz[3 * i + k];
+    std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(cut), c.end());
+    const double lo = c[cut];
+    std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n - 1 - cut), c.end());
+    const double hi = c[n - 1 - cut];
+    box[2 * k] = lo - max_r;
+    box[2 * k + 1] = hi + max_r;
+  }
+  return box;
 }
 
 Component parse_component(const std::string& name) {

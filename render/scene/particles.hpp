@@ -1,6 +1,7 @@
 // Particles → sphere impostor actors, and the scalar fields they are coloured by.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct SphereSet {
 
 // Positions and radii of a particle snapshot (colours left empty).
 SphereSet spheres_of(vtkUnstructuredGrid* grid);
+
+// Box (xmin,xmax,…) holding the spheres for the camera, radii included, ignoring the 1 % most
+// outlying centres on each axis (ejected particles would otherwise shrink the specimen to a dot;
+// they are drawn, just possibly outside the picture). Exact min/max below 500 spheres.
+std::array<double, 6> camera_box(const SphereSet& set);
 
 enum class Component { Magnitude, X, Y, Z };
 Component parse_component(const std::string& name); // "mag", "x", "y", "z"
