@@ -1,15 +1,20 @@
 #include "cli/bench_cases.hpp"
 
+#include "bond/bond_registry.hpp"
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace rl::cli {
 
 BenchCase granular_dense(std::size_t n, bool quick) {
   BenchCase b;
   b.name = "granular-dense-" + std::to_string(n / 1000) + "k";
-  b.description = std::to_string(n) + " frictional spheres, FCC pack (coordination ~6), linear contacts, box walls, gravity";
+  b.description =
+      std::to_string(n) +
+      " frictional spheres, FCC pack (coordination ~6), linear contacts, box walls, gravity";
   Scene& s = b.scene;
   Material m;
   m.name = "grain";
@@ -57,14 +62,79 @@ BenchCase granular_dense(std::size_t n, bool quick) {
   return b;
 }
 
-std::vector<std::string> bench_case_names() { return {"granular-dense-20k", "granular-dense-5k", "granular-dense-80k"}; }
+BenchCase bonded(std::size_t n, bool quick) {
+  // The dense FCC pack of granular_dense with every lattice neighbour pair bonded by the new bond
+  // model (ch. I, Table 1 frictions, strengths scaled to the 1 mm grains), compressed by the top
+  // wall: the bond stage dominates, as in a triaxial test.
+  BenchCase b = granular_dense(n, quick);
+  b.name = "bonded-" + std::to_string(n / 1000) + "k";
+  b.description =
+      std::to_string(n) +
+      " spheres, FCC pack, all lattice neighbours bonded (new_bond), top wall compressing";
+  Scene& s = b.scene;
+  s.options.gravity = {};
+  s.options.local_damping = 0.7;
+  BondParams g;
+  g.name = "matrix";
+  g.kn = 1e7;
+  g.ks = 1e7;
+  g.phi_nt = 5.0; // N
+  g.phi_s = 14.0;
+  g.tan_phi1 = 0.27;
+  g.tan_phi2 = 1.7;
+  g.phi_ncr = 33.0;
+  g.tan_phi_r = 0.3;
+  s.bond_groups.push_back(g);
+  const auto& P = s.particles;
+  const double r = 1e-3, cell = 2.2 * r;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+  auto key = [cell](const Vec3& x, int dx, int dy, int dz) {
+    return (std::int64_t(std::floor(x.x / cell)) + dx) +
+           (std::int64_t(std::floor(x.y / cell)) + dy) * 4096 +
+           (std::int64_t(std::floor(x.z / cell)) + dz) * 4096 * 4096;
+  };
+  for (std::uint32_t i = 0; i < P.size(); ++i)
+    grid[key(P.pos[i], 0, 0, 0)].push_back(i);
+  const auto model = std::uint8_t(bond_model_index("new_bond"));
+  for (std::uint32_t i = 0; i < P.size(); ++i)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find(key(P.pos[i], dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (auto j : it->second) {
+            if (j <= i) continue;
+            const double gap = norm(P.pos[j] - P.pos[i]) - P.radius[i] - P.radius[j];
+            if (gap > 1e-3 * r) continue;
+            BondList& B = s.bonds;
+            B.i.push_back(i);
+            B.j.push_back(j);
+            B.model.push_back(model);
+            B.group.push_back(0);
+            B.family.push_back(BondFamily::Matrix);
+            B.intact.push_back(1);
+            BondState st;
+            st.aux[0] = std::max(gap, 0.0);
+            B.state.push_back(st);
+          }
+        }
+  for (auto& w : s.walls)
+    if (w.name == "box_zmax") w.velocity = {0, 0, -0.01}; // m/s: ~1e-7 strain per step
+  return b;
+}
+
+std::vector<std::string> bench_case_names() {
+  return {"granular-dense-20k", "granular-dense-5k", "granular-dense-80k", "bonded-20k"};
+}
 
 BenchCase make_bench_case(const std::string& name, bool quick) {
   if (name == "granular-dense-20k") return granular_dense(20000, quick);
   if (name == "granular-dense-5k") return granular_dense(5000, quick);
   if (name == "granular-dense-80k") return granular_dense(80000, quick);
+  if (name == "bonded-20k") return bonded(20000, quick);
   std::string known;
-  for (const auto& n : bench_case_names()) known += (known.empty() ? "" : ", ") + n;
+  for (const auto& n : bench_case_names())
+    known += (known.empty() ? "" : ", ") + n;
   throw std::runtime_error("unknown bench case '" + name + "' (known: " + known + ")");
 }
 

@@ -19,6 +19,10 @@ struct BenchCase {
 // network at rest.
 BenchCase granular_dense(std::size_t n, bool quick);
 
+// bonded-20k: the same pack with every lattice neighbour pair bonded (new bond model, about six
+// bonds per sphere), compressed by the top wall.
+BenchCase bonded(std::size_t n, bool quick);
+
 std::vector<std::string> bench_case_names();
 BenchCase make_bench_case(const std::string& name, bool quick);
 

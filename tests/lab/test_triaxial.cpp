@@ -1,0 +1,136 @@
+// Acceptance tests of the triaxial lab on a reduced specimen (400 spheres of the thesis Fig. 2
+// grades, fixed seed, Table 1 parameters): what the thesis claims and what must hold whatever the
+// specimen size. Measured values are printed; trends that a 400-sphere specimen does not show are
+// not asserted (docs/TRIAXIAL.md lists them with the numbers).
+#include "lab/calibration.hpp"
+#include "lab/triaxial.hpp"
+#include "lab_fixtures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+
+using namespace rl;
+
+namespace {
+
+TriaxialSpec table1(const std::string& model, double sigma3) {
+  TriaxialSpec t;
+  t.model = model;
+  t.sigma3 = sigma3;
+  t.path = sigma3 > 0 ? TriaxialPath::Compression : TriaxialPath::Uniaxial;
+  t.threads = 1;
+  t.strain_per_step = 5e-7; // halving it again moves the peaks by a few per cent (docs)
+  BondParams& b = t.bond;
+  b.kn = b.ks = 1.516e9;
+  b.phi_nt = 0.32e5;
+  b.phi_s = 0.9e5;
+  b.tan_phi1 = 0.27;
+  b.tan_phi2 = 1.7;
+  b.phi_ncr = 2.1e5;
+  b.tan_phi_r = 0.3;
+  return t;
+}
+
+// One run per (model, sigma3), shared by the tests of this file.
+const nlohmann::json& result(const std::string& model, double sigma3) {
+  static std::map<std::pair<std::string, double>, nlohmann::json> cache;
+  auto key = std::make_pair(model, sigma3);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  const TriaxialOutcome o = run_triaxial(lab_test::small_cylinder(), table1(model, sigma3));
+  const auto& r = o.summary["triaxial"];
+  std::printf("[ lab      ] %-12s sigma3 %4.0f MPa: peak q %7.2f MPa, E %6.2f GPa, nu %.3f, cracks "
+              "%d tensile / %d shear, post-peak %d, %.1f s\n",
+              model.c_str(), sigma3 / 1e6, r.value("peak_q", 0.0) / 1e6,
+              r.value("young_modulus", 0.0) / 1e9, r.value("poisson_ratio", 0.0),
+              r["cracks"].value("tensile", 0), r["cracks"].value("shear", 0),
+              r.value("reached_post_peak", false) ? 1 : 0, o.summary.value("wall_seconds", 0.0));
+  return cache[key] = r;
+}
+
+double peak(const std::string& model, double sigma3) {
+  return result(model, sigma3).value("peak_q", 0.0);
+}
+
+} // namespace
+
+// Eq. 6: k_n = 4 E_c R. In the elastic range the specimen is a linear network of bonds, grain
+// and wall contacts, all scaling with k_n: doubling E_c must double E (and leave nu).
+TEST(Triaxial, YoungModulusFollowsEq6) {
+  const double R = lab_test::small_cylinder().mean_radius();
+  double E[2], nu[2];
+  for (int k = 0; k < 2; ++k) {
+    TriaxialSpec t = table1("new_bond", 0);
+    t.bond.kn = t.bond.ks = calib::normal_stiffness(k == 0 ? 20e9 : 40e9, R);
+    t.bond.phi_nt = t.bond.phi_s = 1e12; // no breakage: the elastic response only
+    t.max_strain = 1e-3;
+    t.record_every = 5;
+    const TriaxialOutcome o = run_triaxial(lab_test::small_cylinder(), t);
+    E[k] = o.summary["triaxial"].value("young_modulus", 0.0);
+    nu[k] = o.summary["triaxial"].value("poisson_ratio", 0.0);
+    EXPECT_EQ(o.summary["triaxial"]["cracks"].value("tensile", -1), 0);
+  }
+  std::printf(
+      "[ lab      ] E(E_c = 20 GPa) = %.3g GPa, E(40 GPa) = %.3g GPa, ratio %.3f; nu %.3f / %.3f\n",
+      E[0] / 1e9, E[1] / 1e9, E[1] / E[0], nu[0], nu[1]);
+  ASSERT_GT(E[0], 0);
+  EXPECT_NEAR(E[1] / E[0], 2.0, 0.1);
+  EXPECT_NEAR(nu[1], nu[0], 0.03);
+}
+
+TEST(Triaxial, CrackCountsEqualTheFallInIntactBonds) {
+  for (const char* m : {"new_bond", "contact_bond"})
+    for (double s3 : {5e6, 60e6}) {
+      const auto& r = result(m, s3);
+      EXPECT_TRUE(r.value("cracks_equal_intact_loss", false)) << m << " " << s3;
+      const std::size_t cracks =
+          r["cracks"].value("tensile", std::size_t(0)) + r["cracks"].value("shear", std::size_t(0));
+      EXPECT_EQ(cracks,
+                r.value("bonds_initial", std::size_t(0)) - r.value("bonds_intact", std::size_t(0)));
+      EXPECT_GT(cracks, 0u);
+    }
+}
+
+// Peak strength rises with confinement for both models, and the test reaches the post-peak
+// stop at low confinement.
+TEST(Triaxial, PeakRisesWithConfinement) {
+  for (const char* m : {"new_bond", "contact_bond"}) {
+    EXPECT_LT(peak(m, 5e6), peak(m, 20e6)) << m;
+    EXPECT_LT(peak(m, 20e6), peak(m, 60e6)) << m;
+    EXPECT_TRUE(result(m, 5e6).value("reached_post_peak", false)) << m;
+  }
+}
+
+// Thesis Sect. 3.3 (Figs. 7-8): with the same micro-parameters the two models agree at low
+// confinement (the thesis: the new bond is slightly weaker) and part at high confinement, where
+// the new bond's second friction (Table 1: tan_phi2 = 1.7 above phi_ncr) makes it stronger than
+// the CBM, whose shear strength is a constant.
+TEST(Triaxial, NewBondPartsFromCbmAtHighConfinement) {
+  const double low = peak("new_bond", 5e6) / peak("contact_bond", 5e6);
+  const double high = peak("new_bond", 60e6) / peak("contact_bond", 60e6);
+  std::printf("[ lab      ] new/CBM peak ratio: %.3f at 5 MPa, %.3f at 60 MPa\n", low, high);
+  EXPECT_NEAR(low, 1.0, 0.05);
+  EXPECT_GT(high, 1.05);
+  // The envelope slopes are printed, not asserted: on this 400-sphere specimen their change
+  // with confinement depends on the loading rate (at 1e-6 strain per step the CBM slope falls
+  // from 1.85 to 1.19, at 5e-7 it rises from 1.37 to 1.49), so a curvature claim would be noise.
+  const double s_lo = (peak("contact_bond", 20e6) - peak("contact_bond", 5e6)) / 15e6;
+  const double s_hi = (peak("contact_bond", 60e6) - peak("contact_bond", 20e6)) / 40e6;
+  const double n_lo = (peak("new_bond", 20e6) - peak("new_bond", 5e6)) / 15e6;
+  const double n_hi = (peak("new_bond", 60e6) - peak("new_bond", 20e6)) / 40e6;
+  std::printf(
+      "[ lab      ] envelope slopes d q / d sigma3: CBM %.2f -> %.2f, new bond %.2f -> %.2f\n",
+      s_lo, s_hi, n_lo, n_hi);
+}
+
+// Sect. 5.1: the share of tensile cracks falls as confinement rises.
+TEST(Triaxial, TensileShareFallsWithConfinement) {
+  for (const char* m : {"new_bond", "contact_bond"}) {
+    const double lo = result(m, 5e6)["cracks"].value("tensile_share", 0.0);
+    const double hi = result(m, 60e6)["cracks"].value("tensile_share", 0.0);
+    std::printf("[ lab      ] %s tensile share %.3f at 5 MPa, %.3f at 60 MPa\n", m, lo, hi);
+    EXPECT_LT(hi, lo) << m;
+  }
+}
