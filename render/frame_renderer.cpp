@@ -294,7 +294,7 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     vtkRenderer* ren = add_renderer(win, v_main);
     const ViewMapping m = fit_view(ren, v_main, W, H, view_bounds, main_cam);
     info.spheres_drawn += add_spheres(ren, spheres, m, {1.0, o.cull});
-    if (o.walls && !two_d) add_walls(ren, I.summary.walls, bounds);
+    if (o.walls && !two_d) add_walls(ren, I.summary.walls, box);
     if (with_section) {
       add_caption(ren, "whole specimen", H);
       const Viewport v_cut{kPanelLeft / 2, 0.0, kPanelLeft, kTitleBottom};
@@ -329,7 +329,7 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     } else {
       k = add_cracks(ren, I.cracks, info.time, false, o.crack_scale);
       if (o.ghost) info.spheres_drawn += add_spheres(ren, spheres, m, {0.12, o.cull});
-      if (o.walls) add_walls(ren, I.summary.walls, bounds);
+      if (o.walls) add_walls(ren, I.summary.walls, box);
     }
     add_legend(panel,
                {{palette::tensile_matrix, "tensile, matrix: " + std::to_string(k.tensile_matrix)},
@@ -379,7 +379,7 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
     } else {
       st = add_force_chains(ren, contacts, info.range.second);
       if (o.ghost) info.spheres_drawn += add_spheres(ren, spheres, m, {0.10, o.cull});
-      if (o.walls) add_walls(ren, I.summary.walls, bounds);
+      if (o.walls) add_walls(ren, I.summary.walls, box);
     }
     const DisplayUnit u = display_unit("N", info.range.second);
     char buf[64];

@@ -41,7 +41,9 @@ ForceChainStats add_force_chains(vtkRenderer* ren, vtkPolyData* contacts, double
   for (vtkIdType c = 0; c < n_cells; ++c) {
     const double fn = f->GetComponent(c, 0);
     const double rel = std::min(1.0, std::abs(fn) / scale);
-    if (rel < min_fraction || fn == 0.0) continue;
+    // The cut-off is relative to this snapshot's largest force: a series-wide scale set by an
+    // impact would otherwise hide every chain of the settled state.
+    if (std::abs(fn) < min_fraction * st.max_abs || fn == 0.0) continue;
     contacts->GetCellPoints(c, ids);
     if (ids->GetNumberOfIds() != 2) continue;
     const int cls = std::min(classes - 1, static_cast<int>(rel * classes));

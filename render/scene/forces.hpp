@@ -14,8 +14,9 @@ struct ForceChainStats {
   double max_abs = 0.0;                     // N, over all contacts of the snapshot
 };
 
-// |normal_force| at or above `min_fraction` × `force_scale` is drawn; widths go from 1 to
-// `max_width_px` pixels linearly in |F| / force_scale (force_scale <= 0: the snapshot's max).
+// Contacts with |normal_force| at or above `min_fraction` × the snapshot's largest are drawn;
+// widths go from 1 to `max_width_px` pixels linearly in |F| / force_scale (force_scale <= 0: the
+// snapshot's max), so a fixed scale keeps widths comparable across a series.
 ForceChainStats add_force_chains(vtkRenderer* ren, vtkPolyData* contacts, double force_scale,
                                  double min_fraction = 0.02, double max_width_px = 9.0);
 

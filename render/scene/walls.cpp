@@ -60,7 +60,7 @@ vtkSmartPointer<vtkPolyData> wall_geometry(const std::vector<Wall>& walls, const
     case Wall::Type::Plane: {
       Vec3 a, b;
       perpendicular(unit(wall.normal), a, b);
-      const double h = 0.6 * (diag > 0 ? diag : 1.0);
+      const double h = 0.4 * (diag > 0 ? diag : 1.0); // a floor a little wider than the box
       quad(wall.point, a, h, b, h, wi);
       break;
     }
