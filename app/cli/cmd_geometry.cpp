@@ -89,9 +89,9 @@ void run_reconstruct(const std::string& mesh, int degree, double scale, bool str
                   blk["packed"]["spheres"].get<int>(),
                   100 * blk["packed"]["covered_fraction"].get<double>(),
                   1e3 * blk["packed"]["mean_gap_m"].get<double>());
-    std::printf("wrote %s/{report.json, block.json, coefficients.json, %s, clump_spheres.csv, "
-                "packed_spheres.csv}\n",
-                out.c_str(), ("sh_surface." + fill.surface).c_str());
+    std::printf("wrote %s/{report.json, block.json, coefficients.json, sh_surface.%s%s}\n",
+                out.c_str(), fill.surface.c_str(),
+                fill.no_fill ? "" : ", clump_spheres.csv, packed_spheres.csv");
   } catch (const geom::GeometryError& e) {
     throw std::runtime_error(std::string("reconstruct: ") + e.what());
   }
