@@ -74,6 +74,9 @@ CsvTable read_csv(const std::string& path) {
       continue;
     }
     auto cells = split_line(line);
+    // A short last line without its newline is a row the engine is still writing (frames are
+    // rendered while the run appends to cracks.csv/history.csv): not yet part of the file.
+    if (cells.size() < t.header.size() && in.eof()) break;
     if (cells.size() != t.header.size())
       throw std::runtime_error(path + ":" + std::to_string(lineno) + ": " +
                                std::to_string(cells.size()) + " cells, header has " +

@@ -154,3 +154,14 @@ TEST(RenderExport, CracksAndWallsReadBackInParaViewFormat) {
   EXPECT_EQ(walls->GetNumberOfCells(), 2); // two platens
   ASSERT_NE(walls->GetCellData()->GetArray("wall"), nullptr);
 }
+
+TEST(RenderIO, RowBeingWrittenIsIgnoredButAShortCompleteRowIsAnError) {
+  const std::string dir = scratch_dir("io_partial");
+  const std::string header = "time,x,y,z,nx,ny,nz,radius,mode,family,model,particle_a,particle_b\n";
+  const std::string row = "0,0,0,0,0,0,1,0.001,tensile,matrix,pb,1,2\n";
+  std::ofstream(dir + "/growing.csv") << header << row << "0.1,0,0,0,0,0"; // no newline yet
+  EXPECT_EQ(read_cracks(dir + "/growing.csv").size(), 1u);
+  std::ofstream(dir + "/short.csv") << header << "0.1,0,0,0,0,0\n" << row;
+  const std::string m = message_of([&] { read_cracks(dir + "/short.csv"); });
+  EXPECT_NE(m.find("short.csv:2"), std::string::npos) << m;
+}
