@@ -23,8 +23,10 @@
 namespace rl::render {
 
 Rgb plot_colour(std::size_t i) {
-  static const Rgb c[] = {{31, 119, 180},  {214, 39, 40}, {44, 160, 44},  {255, 127, 14},
-                          {148, 103, 189}, {140, 86, 75}, {23, 190, 207}, {127, 127, 127}};
+  // Twelve distinct colours so a full energy ledger never repeats one.
+  static const Rgb c[] = {{31, 119, 180},  {214, 39, 40},  {44, 160, 44},  {255, 127, 14},
+                          {148, 103, 189}, {140, 86, 75},  {23, 190, 207}, {127, 127, 127},
+                          {227, 119, 194}, {188, 189, 34}, {0, 0, 0},      {0, 0, 128}};
   return c[i % (sizeof c / sizeof c[0])];
 }
 
