@@ -14,16 +14,23 @@ add_executable(rocklab
   cli/cmd_bench.cpp
   cli/progress.cpp
   cli/bench_cases.cpp
+  cli/accuracy_study.cpp
   cli/cmd_triaxial.cpp
 )
 target_include_directories(rocklab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab PRIVATE rocklab_scenario rocklab_engine CLI11::CLI11)
-target_compile_definitions(rocklab PRIVATE ROCKLAB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(rocklab PRIVATE ROCKLAB_VERSION="${PROJECT_VERSION}"
+                                          ROCKLAB_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
 
 # Each optional layer brings its own subcommands (one file each).
 if(ROCKLAB_HAVE_GEOMETRY)
-  target_sources(rocklab PRIVATE cli/cmd_geometry.cpp)
+  target_sources(rocklab PRIVATE cli/cmd_geometry.cpp cli/cmd_rockfall.cpp)
   target_link_libraries(rocklab PRIVATE rocklab_geometry)
+  # The rockfall lab's scenarios read meshes and blocks through geometry/.
+  add_library(rocklab_rockfall_scenario STATIC scenario/rockfall_scenario.cpp)
+  target_include_directories(rocklab_rockfall_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+  target_link_libraries(rocklab_rockfall_scenario PUBLIC rocklab_scenario rocklab_geometry)
+  target_link_libraries(rocklab PRIVATE rocklab_rockfall_scenario)
   target_compile_definitions(rocklab PRIVATE ROCKLAB_HAVE_GEOMETRY=1)
 endif()
 if(ROCKLAB_HAVE_RENDER)

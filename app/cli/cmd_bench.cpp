@@ -1,6 +1,7 @@
 // rocklab bench: particle-steps per second of named cases for 1 and 2 threads, the cost of each
 // stage, and a check that both thread counts give bit-identical states. Writes bench.json and
 // compares with a committed baseline (a drop of more than 10% is flagged).
+#include "cli/accuracy_study.hpp"
 #include "cli/bench_cases.hpp"
 #include "cli/commands.hpp"
 #include "core/simulation.hpp"
@@ -28,6 +29,8 @@ struct BenchArgs {
   std::string out = "bench.json";
   std::string baseline;
   int max_threads = 2;
+  bool accuracy = false;
+  std::string samples = ROCKLAB_SAMPLES_DIR;
 };
 
 std::uint64_t state_hash(const Simulation& sim) { // FNV-1a over positions and velocities
@@ -58,7 +61,8 @@ std::string cpu_model() {
 }
 
 int bench_command(const BenchArgs& a) {
-  std::vector<std::string> cases = a.cases.empty() ? std::vector<std::string>{"granular-dense-20k"} : a.cases;
+  std::vector<std::string> cases = a.cases;
+  if (cases.empty() && !a.accuracy) cases = {"granular-dense-20k"};
   nlohmann::json out;
   out["machine"] = {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()}};
   out["quick"] = a.quick;
@@ -130,6 +134,7 @@ int bench_command(const BenchArgs& a) {
       if (!same) regression = true;
     }
   }
+  if (a.accuracy) out["accuracy"] = run_accuracy_studies(a.samples + "/verify", a.quick);
   std::ofstream f(a.out);
   if (!f) throw std::runtime_error("cannot write " + a.out);
   f << out.dump(2) << "\n";
@@ -147,6 +152,8 @@ void register_bench(CLI::App& app) {
   cmd->add_option("--out", args->out, "Where to write bench.json");
   cmd->add_option("--baseline", args->baseline, "A bench.json to compare with (flags drops > 10%)");
   cmd->add_option("--max-threads", args->max_threads, "Run with 1..N threads (default 2)");
+  cmd->add_flag("--accuracy", args->accuracy, "Also run the error-against-time-step studies on samples/verify");
+  cmd->add_option("--samples", args->samples, "The samples directory (for --accuracy)");
   cmd->callback([args] {
     const int rc = bench_command(*args);
     if (rc != 0) throw ExitCode{rc};
