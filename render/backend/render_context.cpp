@@ -16,6 +16,9 @@
 
 #include "render/backend/glx_shim.h"
 
+// Last: Xlib defines macros (Status, Bool, None) that clash with VTK names.
+#include <X11/Xlib.h>
+
 namespace rl::render {
 
 Backend parse_backend(const std::string& name) {
@@ -44,7 +47,13 @@ Backend resolve_backend(Backend requested) {
     if (b != Backend::Auto) return b;
   }
   const char* display = std::getenv("DISPLAY");
-  return (display && *display) ? Backend::GLX : Backend::OSMesa;
+  if (!display || !*display) return Backend::OSMesa;
+  // A DISPLAY that names no reachable server (a stale ssh forward, a container) would make VTK's
+  // X window abort; off-screen OSMesa still works there.
+  Display* dpy = XOpenDisplay(display);
+  if (!dpy) return Backend::OSMesa;
+  XCloseDisplay(dpy);
+  return Backend::GLX;
 }
 
 struct RenderContext::Impl {

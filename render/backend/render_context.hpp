@@ -16,8 +16,8 @@ namespace rl::render {
 
 enum class Backend { Auto, OSMesa, GLX };
 
-// Auto → GLX when DISPLAY is set and non-empty, else OSMesa. The environment variable
-// ROCKLAB_RENDER_BACKEND=osmesa|glx overrides Auto.
+// Auto → GLX when DISPLAY is set, non-empty and names a reachable X server, else OSMesa. The
+// environment variable ROCKLAB_RENDER_BACKEND=osmesa|glx overrides Auto.
 Backend resolve_backend(Backend requested);
 Backend parse_backend(const std::string& name); // "auto", "osmesa", "glx"; throws otherwise
 const char* backend_name(Backend b);

@@ -21,8 +21,9 @@ TEST(RenderBackend, AutoChoosesOSMesaWithoutDisplay) {
   unsetenv("DISPLAY");
   unsetenv("ROCKLAB_RENDER_BACKEND");
   EXPECT_EQ(resolve_backend(Backend::Auto), Backend::OSMesa);
-  setenv("DISPLAY", ":0", 1);
-  EXPECT_EQ(resolve_backend(Backend::Auto), Backend::GLX);
+  // A DISPLAY naming no X server falls back to OSMesa instead of aborting in XOpenDisplay.
+  setenv("DISPLAY", ":87", 1);
+  EXPECT_EQ(resolve_backend(Backend::Auto), Backend::OSMesa);
   EXPECT_EQ(resolve_backend(Backend::OSMesa), Backend::OSMesa);
   unsetenv("DISPLAY");
   EXPECT_THROW(parse_backend("wayland"), std::runtime_error);
@@ -94,6 +95,7 @@ TEST(RenderBackend, GLXDrawsWhenADisplayExists) {
   if (!d || !*d) GTEST_SKIP() << "set ROCKLAB_TEST_GLX_DISPLAY to an X display to test GLX";
   setenv("DISPLAY", d, 1);
   {
+    EXPECT_EQ(resolve_backend(Backend::Auto), Backend::GLX); // a reachable display
     RenderContext ctx(160, 120);
     ASSERT_EQ(ctx.backend(), Backend::GLX);
     EXPECT_EQ(rl_glx_shim_is_active(), 0);
