@@ -192,27 +192,33 @@ Specimen make_specimen(const SpecimenSpec& spec) {
   Simulation sim(std::move(scene));
   // Walls approach fast until they touch, then servo at most 1e-3 r_min per step with a soft
   // gain (three coupled walls on a frictionless packing oscillate with the default one).
+  // Speeds in proportion to the wall's distance from the centre: the cloud shrinks
+  // homothetically and keeps its aspect ratio.
   const double v_fast = 2e-3 * radii.back() / sim.dt(), v_slow = 1e-3 * radii.back() / sim.dt();
-  for (auto& w : sim.walls()) {
+  const double far = std::max({0.5 * s.height(), s.radius, s.half_x, s.half_y});
+  std::vector<double> share;
+  for (const auto& w : sim.walls()) {
+    const double dist = w.shape == WallShape::Cylinder ? w.radius
+                        : std::abs(w.normal.z) > 0.5   ? 0.5 * s.height()
+                        : std::abs(w.normal.x) > 0.5   ? s.half_x
+                                                       : s.half_y;
+    share.push_back(dist / far);
+  }
+  for (std::size_t k = 0; k < sim.walls().size(); ++k) {
+    Wall& w = sim.walls()[k];
     w.servo.alpha = spec.servo_alpha;
     w.servo.target_stress = spec.locked_stress;
-    w.servo.max_velocity = v_slow;
+    w.servo.max_velocity = v_slow * share[k];
   }
-  const double far = std::max({0.5 * s.height(), s.radius, s.half_x, s.half_y});
   bool done = false;
   std::uint64_t step = 0;
   while (!done && step < spec.max_steps) {
     refresh_stress_areas(sim.walls(), s.shape);
-    for (auto& w : sim.walls()) {
+    for (std::size_t k = 0; k < sim.walls().size(); ++k) {
+      Wall& w = sim.walls()[k];
       w.servo.enabled = w.contacts > 0;
       if (w.servo.enabled) continue;
-      // speeds in proportion to the wall's distance from the centre: the cloud shrinks
-      // homothetically and keeps its aspect ratio
-      const double dist = w.shape == WallShape::Cylinder ? w.radius
-                          : std::abs(w.normal.z) > 0.5   ? 0.5 * s.height()
-                          : std::abs(w.normal.x) > 0.5   ? s.half_x
-                                                         : s.half_y;
-      const double vmax = v_fast * dist / far;
+      const double vmax = v_fast * share[k];
       if (w.shape == WallShape::Cylinder)
         w.radial_velocity = -vmax;
       else

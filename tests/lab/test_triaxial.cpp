@@ -21,7 +21,7 @@ TriaxialSpec table1(const std::string& model, double sigma3) {
   t.sigma3 = sigma3;
   t.path = sigma3 > 0 ? TriaxialPath::Compression : TriaxialPath::Uniaxial;
   t.threads = 1;
-  t.strain_per_step = 5e-7; // halving it again moves the peaks by a few per cent (docs)
+  t.strain_per_step = 2.5e-7; // slower rates move the peaks within +-10 % (docs/TRIAXIAL.md)
   BondParams& b = t.bond;
   b.kn = b.ks = 1.516e9;
   b.phi_nt = 0.32e5;
@@ -65,8 +65,8 @@ TEST(Triaxial, YoungModulusFollowsEq6) {
     TriaxialSpec t = table1("new_bond", 0);
     t.bond.kn = t.bond.ks = calib::normal_stiffness(k == 0 ? 20e9 : 40e9, R);
     t.bond.phi_nt = t.bond.phi_s = 1e12; // no breakage: the elastic response only
-    t.max_strain = 1e-3;
-    t.record_every = 5;
+    t.max_strain = 3e-3; // well past the start-up transient of the platens (~2000 steps)
+    t.record_every = 20;
     const TriaxialOutcome o = run_triaxial(lab_test::small_cylinder(), t);
     E[k] = o.summary["triaxial"].value("young_modulus", 0.0);
     nu[k] = o.summary["triaxial"].value("poisson_ratio", 0.0);

@@ -1,0 +1,55 @@
+// Triaxial scenario files: the samples load, and bad input stops with file:line: message.
+#include "scenario/triaxial_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace rl;
+
+TEST(TriaxialScenario, SamplesLoad) {
+  for (const auto& e : std::filesystem::directory_iterator(ROCKLAB_SAMPLES "/triaxial")) {
+    if (e.path().extension() != ".toml") continue;
+    const TriaxialScenario s = load_triaxial_scenario(e.path().string());
+    EXPECT_GT(s.test.bond.kn, 0) << e.path();
+    EXPECT_GT(s.specimen.count, 1u) << e.path();
+  }
+  const TriaxialScenario s =
+      load_triaxial_scenario(ROCKLAB_SAMPLES "/triaxial/sandstone_table1_s60.toml");
+  EXPECT_EQ(s.test.sigma3, 60e6);
+  EXPECT_EQ(s.test.model, "new_bond");
+  EXPECT_EQ(s.specimen.count, 20000u);
+  EXPECT_EQ(s.confinements.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.test.bond.tan_phi2, 1.7);
+}
+
+TEST(TriaxialScenario, Eq6StiffnessFromEc) {
+  const TriaxialScenario s =
+      parse_triaxial_scenario("[specimen]\ncount = 10\n[bond]\nE_c = 45e9\nk_r = 2\n", "x.toml");
+  const double R = 8.55e-3; // mean of the Fig. 2 grades
+  EXPECT_NEAR(s.test.bond.kn, 4 * 45e9 * R, 1e-6 * s.test.bond.kn);
+  EXPECT_NEAR(s.test.bond.ks, 2 * s.test.bond.kn, 1e-6 * s.test.bond.kn);
+}
+
+static std::string error_of(const std::string& text) {
+  try {
+    parse_triaxial_scenario(text, "bad.toml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TriaxialScenario, BadInputNamesFileAndLine) {
+  EXPECT_EQ(error_of("[specimen]\ncount = 10\n[bond]\nmodel = \"glue\"\n")
+                .rfind("bad.toml:4: 'model' in [bond] must be one of", 0),
+            0u);
+  EXPECT_EQ(error_of("[specimen]\ncount = 10\nsede = 3\n[bond]\n")
+                .rfind("bad.toml:3: unknown key 'sede'", 0),
+            0u);
+  EXPECT_EQ(error_of("[specimen]\ncount = 10\n[bond]\n[test]\nsigma3 = -5\n")
+                .rfind("bad.toml:5: 'sigma3' in [test] must be >= 0", 0),
+            0u);
+  EXPECT_EQ(error_of("[bond]\n").rfind("bad.toml:1: the file needs a [specimen] table", 0), 0u);
+  EXPECT_NE(error_of("[specimen]\ncount = 10\n[bond]\nkn = 1e9\nE_c = 4e10\n"), "");
+}
