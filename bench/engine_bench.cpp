@@ -16,9 +16,11 @@ rl::Scene random_pack(std::size_t n) {
   std::uniform_real_distribution<double> U(0, 1);
   const double r = 1e-3, L = std::cbrt(double(n)) * 2.2 * r;
   for (std::size_t i = 0; i < n; ++i)
-    s.particles.add({U(rng) * L, U(rng) * L, U(rng) * L}, r * (0.9 + 0.1 * U(rng)), m.density, 0, 3);
+    s.particles.add({U(rng) * L, U(rng) * L, U(rng) * L}, r * (0.9 + 0.1 * U(rng)), m.density, 0,
+                    3);
   s.options.gravity = {};
-  s.options.max_overlap_ratio = 1.0; // random positions overlap: we time, we do not integrate physics
+  s.options.max_overlap_ratio =
+      1.0; // random positions overlap: we time, we do not integrate physics
   return s;
 }
 
@@ -37,7 +39,8 @@ void BM_Step(benchmark::State& st) {
   rl::Scene s = random_pack(std::size_t(st.range(0)));
   s.options.time_step = 1e-9;
   rl::Simulation sim(std::move(s));
-  for (auto _ : st) sim.step();
+  for (auto _ : st)
+    sim.step();
   st.SetItemsProcessed(st.iterations() * st.range(0));
 }
 BENCHMARK(BM_Step)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond);

@@ -11,9 +11,9 @@
 #include <omp.h>
 
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -37,7 +37,8 @@ std::uint64_t state_hash(const Simulation& sim) { // FNV-1a over positions and v
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&](const void* p, std::size_t n) {
     const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t k = 0; k < n; ++k) h = (h ^ c[k]) * 1099511628211ull;
+    for (std::size_t k = 0; k < n; ++k)
+      h = (h ^ c[k]) * 1099511628211ull;
   };
   const auto& P = sim.particles();
   mix(P.pos.data(), P.pos.size() * sizeof(Vec3));
@@ -72,8 +73,9 @@ int bench_command(const BenchArgs& a) {
     if (!f) throw std::runtime_error("cannot read baseline " + a.baseline);
     f >> baseline;
   }
-  std::printf("%-22s %7s %8s %14s %14s %8s %8s %8s %8s %8s  %s\n", "case", "threads", "steps", "part-steps/s",
-              "per-cpu-s", "search", "contact", "bonds", "walls", "integr", "identical");
+  std::printf("%-22s %7s %8s %14s %14s %8s %8s %8s %8s %8s  %s\n", "case", "threads", "steps",
+              "part-steps/s", "per-cpu-s", "search", "contact", "bonds", "walls", "integr",
+              "identical");
   bool regression = false;
   for (const auto& name : cases) {
     std::uint64_t ref_hash = 0;
@@ -87,7 +89,8 @@ int bench_command(const BenchArgs& a) {
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = process_cpu_seconds();
       sim.run_steps(bc.steps);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double cpu = process_cpu_seconds() - c0;
       StageTimes st = sim.stage_times();
       st.search -= before.search, st.contacts -= before.contacts, st.bonds -= before.bonds,
@@ -98,9 +101,10 @@ int bench_command(const BenchArgs& a) {
       const std::uint64_t h = state_hash(sim);
       if (t == 1) ref_hash = h;
       const bool same = h == ref_hash;
-      std::printf("%-22s %7d %8llu %14.4g %14.4g %7.1f%% %7.1f%% %7.1f%% %7.1f%% %7.1f%%  %s\n", name.c_str(), t,
-                  (unsigned long long)bc.steps, pss, pss_cpu, 100 * st.search / wall, 100 * st.contacts / wall,
-                  100 * st.bonds / wall, 100 * st.walls / wall, 100 * st.integrate / wall, same ? "yes" : "NO");
+      std::printf("%-22s %7d %8llu %14.4g %14.4g %7.1f%% %7.1f%% %7.1f%% %7.1f%% %7.1f%%  %s\n",
+                  name.c_str(), t, (unsigned long long)bc.steps, pss, pss_cpu,
+                  100 * st.search / wall, 100 * st.contacts / wall, 100 * st.bonds / wall,
+                  100 * st.walls / wall, 100 * st.integrate / wall, same ? "yes" : "NO");
       nlohmann::json r = {{"case", name},
                           {"description", bc.description},
                           {"threads", t},
@@ -113,8 +117,12 @@ int bench_command(const BenchArgs& a) {
                           {"touching_contacts", sim.touching_contacts()},
                           {"neighbour_rebuilds", sim.rebuilds()},
                           {"time_step", sim.dt()},
-                          {"stage_seconds", {{"search", st.search}, {"contacts", st.contacts}, {"bonds", st.bonds},
-                                             {"walls", st.walls}, {"integrate", st.integrate}}},
+                          {"stage_seconds",
+                           {{"search", st.search},
+                            {"contacts", st.contacts},
+                            {"bonds", st.bonds},
+                            {"walls", st.walls},
+                            {"integrate", st.integrate}}},
                           {"state_hash", h},
                           {"identical_to_1_thread", same}};
       if (baseline.contains("results")) {
@@ -146,13 +154,17 @@ int bench_command(const BenchArgs& a) {
 
 void register_bench(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand("bench", "Benchmark named cases (particle-steps per second, stage costs)");
+  CLI::App* cmd =
+      app.add_subcommand("bench", "Benchmark named cases (particle-steps per second, stage costs)");
   cmd->add_flag("--quick", args->quick, "Short runs (under two minutes in all)");
-  cmd->add_option("--case", args->cases, "Case name (repeatable): granular-dense-20k, granular-dense-5k, granular-dense-80k");
+  cmd->add_option(
+      "--case", args->cases,
+      "Case name (repeatable): granular-dense-20k, granular-dense-5k, granular-dense-80k");
   cmd->add_option("--out", args->out, "Where to write bench.json");
   cmd->add_option("--baseline", args->baseline, "A bench.json to compare with (flags drops > 10%)");
   cmd->add_option("--max-threads", args->max_threads, "Run with 1..N threads (default 2)");
-  cmd->add_flag("--accuracy", args->accuracy, "Also run the error-against-time-step studies on samples/verify");
+  cmd->add_flag("--accuracy", args->accuracy,
+                "Also run the error-against-time-step studies on samples/verify");
   cmd->add_option("--samples", args->samples, "The samples directory (for --accuracy)");
   cmd->callback([args] {
     const int rc = bench_command(*args);

@@ -36,7 +36,8 @@ int run_command(const RunArgs& a) {
   if (a.threads > 0) sc.scene.options.threads = a.threads;
   std::error_code ec;
   fs::create_directories(a.out, ec);
-  if (ec || !fs::is_directory(a.out)) throw std::runtime_error("cannot create output directory " + a.out);
+  if (ec || !fs::is_directory(a.out))
+    throw std::runtime_error("cannot create output directory " + a.out);
   sc.run.out_dir = a.out;
 
   Simulation sim(std::move(sc.scene));
@@ -54,10 +55,11 @@ int run_command(const RunArgs& a) {
   write_json((fs::path(a.out) / "summary.json").string(), s);
   if (!a.quiet) {
     std::printf("%s: %s after %llu steps (%.3g s simulated, %.2f s wall, %.3g particle-steps/s)\n",
-                a.scenario.c_str(), o.status.c_str(), (unsigned long long)o.steps, sim.time(), o.wall_seconds,
-                s["particle_steps_per_second"].get<double>());
+                a.scenario.c_str(), o.status.c_str(), (unsigned long long)o.steps, sim.time(),
+                o.wall_seconds, s["particle_steps_per_second"].get<double>());
     std::printf("outputs in %s (summary.json%s%s)\n", fs::absolute(a.out).string().c_str(),
-                o.history_rows ? ", history.csv" : "", o.snapshots ? ", particles.pvd + snapshots/" : "");
+                o.history_rows ? ", history.csv" : "",
+                o.snapshots ? ", particles.pvd + snapshots/" : "");
   }
   if (o.status == "failed") {
     std::fprintf(stderr, "rocklab: the run stopped: %s\n", o.error.c_str());
@@ -71,7 +73,9 @@ int run_command(const RunArgs& a) {
 void register_run(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario file and write its outputs");
-  cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("scenario", args->scenario, "Scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--out,-o", args->out, "Output directory (created if missing)")->required();
   cmd->add_option("--threads,-j", args->threads, "OpenMP threads (default: all cores)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress bar or report");

@@ -7,7 +7,8 @@
 namespace rl::cli {
 
 Progress::Progress(bool enabled)
-    : enabled_(enabled && isatty(fileno(stderr))), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
+    : enabled_(enabled && isatty(fileno(stderr))), t0_(std::chrono::steady_clock::now()),
+      last_(t0_) {}
 
 void Progress::update(double fraction, const std::string& status) {
   if (!enabled_) return;
@@ -20,8 +21,8 @@ void Progress::update(double fraction, const std::string& status) {
   const int filled = int(fraction * width + 0.5);
   std::string bar(std::size_t(filled), '#');
   bar.resize(width, '.');
-  std::fprintf(stderr, "\r[%s] %5.1f%%  %s  elapsed %.0f s  ETA %.0f s   ", bar.c_str(), 100 * fraction,
-               status.c_str(), elapsed, eta);
+  std::fprintf(stderr, "\r[%s] %5.1f%%  %s  elapsed %.0f s  ETA %.0f s   ", bar.c_str(),
+               100 * fraction, status.c_str(), elapsed, eta);
   std::fflush(stderr);
   drawn_ = true;
 }

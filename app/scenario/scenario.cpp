@@ -28,7 +28,8 @@ public:
       const std::string key(k.str());
       if (used_.count(key) || std::count(also_allowed.begin(), also_allowed.end(), key)) continue;
       std::string known;
-      for (const auto& u : asked_) known += (known.empty() ? "" : ", ") + u;
+      for (const auto& u : asked_)
+        known += (known.empty() ? "" : ", ") + u;
       fail(v, "unknown key '" + key + "' in " + where_ + " (expected one of: " + known + ")");
     }
   }
@@ -46,12 +47,14 @@ public:
   }
   double positive(const std::string& k, double def, bool required = false) {
     const double v = number(k, def, required);
-    if (has(k) && !(v > 0)) fail(*t_.get(k), "'" + k + "' in " + where_ + " must be > 0, got " + str(v));
+    if (has(k) && !(v > 0))
+      fail(*t_.get(k), "'" + k + "' in " + where_ + " must be > 0, got " + str(v));
     return v;
   }
   double non_negative(const std::string& k, double def, bool required = false) {
     const double v = number(k, def, required);
-    if (has(k) && !(v >= 0)) fail(*t_.get(k), "'" + k + "' in " + where_ + " must be >= 0, got " + str(v));
+    if (has(k) && !(v >= 0))
+      fail(*t_.get(k), "'" + k + "' in " + where_ + " must be >= 0, got " + str(v));
     return v;
   }
   long integer(const std::string& k, long def, bool required = false) {
@@ -72,12 +75,13 @@ public:
     if (!n->is_string()) fail(*n, "'" + k + "' in " + where_ + " must be a string");
     return n->value<std::string>().value();
   }
-  std::string choice(const std::string& k, const std::string& def, const std::vector<std::string>& allowed,
-                     bool required = false) {
+  std::string choice(const std::string& k, const std::string& def,
+                     const std::vector<std::string>& allowed, bool required = false) {
     const std::string v = string(k, def, required);
     if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
       std::string a;
-      for (const auto& s : allowed) a += (a.empty() ? "" : ", ") + s;
+      for (const auto& s : allowed)
+        a += (a.empty() ? "" : ", ") + s;
       fail(*t_.get(k), "'" + k + "' in " + where_ + " must be one of: " + a + " (got '" + v + "')");
     }
     return v;
@@ -86,9 +90,11 @@ public:
     const toml::node* n = get(k, required);
     if (!n) return def;
     const toml::array* a = n->as_array();
-    if (!a || a->size() != 3 || !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+    if (!a || a->size() != 3 ||
+        !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
       fail(*n, "'" + k + "' in " + where_ + " must be an array of 3 numbers [x, y, z]");
-    return {(*a)[0].value<double>().value(), (*a)[1].value<double>().value(), (*a)[2].value<double>().value()};
+    return {(*a)[0].value<double>().value(), (*a)[1].value<double>().value(),
+            (*a)[2].value<double>().value()};
   }
   std::vector<double> numbers(const std::string& k, std::size_t count, bool required = false) {
     const toml::node* n = get(k, required);
@@ -96,9 +102,11 @@ public:
     const toml::array* a = n->as_array();
     if (!a || a->size() != count ||
         !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
-      fail(*n, "'" + k + "' in " + where_ + " must be an array of " + std::to_string(count) + " numbers");
+      fail(*n, "'" + k + "' in " + where_ + " must be an array of " + std::to_string(count) +
+                   " numbers");
     std::vector<double> out;
-    for (const auto& e : *a) out.push_back(e.value<double>().value());
+    for (const auto& e : *a)
+      out.push_back(e.value<double>().value());
     return out;
   }
   const toml::table* table(const std::string& k) {
@@ -139,8 +147,9 @@ void each_table(const toml::table& root, const std::string& key, const std::stri
   const toml::node* n = root.get(key);
   if (!n) return;
   const toml::array* a = n->as_array();
-  if (!a) throw ScenarioError(file + ":" + std::to_string(n->source().begin.line) + ": '" + key +
-                              "' must be an array of tables, written [[" + key + "]]");
+  if (!a)
+    throw ScenarioError(file + ":" + std::to_string(n->source().begin.line) + ": '" + key +
+                        "' must be an array of tables, written [[" + key + "]]");
   std::size_t idx = 0;
   for (const auto& e : *a) {
     if (!e.is_table())
@@ -157,7 +166,8 @@ void read_contact(Reader& r, ContactParams& c, double kn_def) {
   c.mu = r.non_negative("friction", 0.5);
   c.beta_n = r.non_negative("damping_normal", 0);
   c.beta_s = r.non_negative("damping_shear", 0);
-  if (c.beta_n >= 1 || c.beta_s >= 1) r.fail_here(r.where() + ": damping ratios must be < 1 (underdamped contacts)");
+  if (c.beta_n >= 1 || c.beta_s >= 1)
+    r.fail_here(r.where() + ": damping ratios must be < 1 (underdamped contacts)");
 }
 
 // Random sequential addition: non-overlapping spheres of uniform random radius in a box.
@@ -175,7 +185,8 @@ void generate_random_box(Reader& g, Scene& sc, const std::map<std::string, int>&
   if (rmax < rmin) g.fail_here(g.where() + ": radius_max must be >= radius_min");
   const int dim = sc.options.dim;
   for (int a = 0; a < dim; ++a)
-    if (!(hi[a] - lo[a] > 2 * rmax)) g.fail_here(g.where() + ": the box is smaller than a particle");
+    if (!(hi[a] - lo[a] > 2 * rmax))
+      g.fail_here(g.where() + ": the box is smaller than a particle");
   auto it = mats.find(mat);
   if (it == mats.end()) g.fail_here(g.where() + ": unknown material '" + mat + "'");
   std::mt19937_64 rng{std::uint64_t(seed)};
@@ -185,7 +196,8 @@ void generate_random_box(Reader& g, Scene& sc, const std::map<std::string, int>&
   std::map<std::tuple<long, long, long>, std::vector<std::size_t>> grid;
   std::vector<std::pair<Vec3, double>> placed;
   auto key = [&](const Vec3& x) {
-    return std::make_tuple(long(std::floor(x.x / h)), long(std::floor(x.y / h)), long(std::floor(x.z / h)));
+    return std::make_tuple(long(std::floor(x.x / h)), long(std::floor(x.y / h)),
+                           long(std::floor(x.z / h)));
   };
   for (long k = 0; k < count; ++k) {
     bool ok = false;
@@ -215,7 +227,8 @@ void generate_random_box(Reader& g, Scene& sc, const std::map<std::string, int>&
       }
     }
     if (!ok)
-      g.fail_here(g.where() + ": could only place " + std::to_string(k) + " of " + std::to_string(count) +
+      g.fail_here(g.where() + ": could only place " + std::to_string(k) + " of " +
+                  std::to_string(count) +
                   " non-overlapping particles in the box: enlarge the box or lower 'count'");
   }
 }
@@ -227,8 +240,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   try {
     root = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    throw ScenarioError(file + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                        std::string(e.description()));
+    throw ScenarioError(file + ":" + std::to_string(e.source().begin.line) +
+                        ": TOML syntax error: " + std::string(e.description()));
   }
   Scenario s;
   s.path = file;
@@ -244,10 +257,12 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     s.run.max_steps = std::uint64_t(std::max(0L, r.integer("max_steps", 0)));
     opt.time_step = r.positive("time_step", 0);
     opt.safety_factor = r.positive("safety_factor", opt.safety_factor);
-    if (opt.safety_factor > 1) r.fail(*t->get("safety_factor"), "'safety_factor' must be in (0, 1]");
+    if (opt.safety_factor > 1)
+      r.fail(*t->get("safety_factor"), "'safety_factor' must be in (0, 1]");
     opt.gravity = r.vec3("gravity", opt.gravity);
     opt.local_damping = r.non_negative("local_damping", 0);
-    if (opt.local_damping >= 1) r.fail(*t->get("local_damping"), "'local_damping' must be in [0, 1)");
+    if (opt.local_damping >= 1)
+      r.fail(*t->get("local_damping"), "'local_damping' must be in [0, 1)");
     opt.background_damping = r.non_negative("background_damping", 0);
     opt.skin = r.positive("skin", 0);
     opt.max_overlap_ratio = r.positive("max_overlap_ratio", opt.max_overlap_ratio);
@@ -276,7 +291,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     m.friction = r.non_negative("friction", m.friction);
     m.damping_normal = r.non_negative("damping_normal", 0);
     m.damping_shear = r.non_negative("damping_shear", 0);
-    if (m.damping_normal >= 1 || m.damping_shear >= 1) r.fail_here(where + ": damping ratios must be < 1");
+    if (m.damping_normal >= 1 || m.damping_shear >= 1)
+      r.fail_here(where + ": damping ratios must be < 1");
     m.contact_model = r.string("contact_model", "linear");
     r.finish();
     if (mats.count(m.name)) r.fail_here(where + ": material '" + m.name + "' is defined twice");
@@ -301,7 +317,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     const bool fixed = r.boolean("fixed", false);
     r.finish();
     s.scene.particles.add(x, rad, s.scene.materials[std::size_t(m)].density, m, opt.dim, v, w,
-                          fixed ? std::uint8_t(kFixedTranslation | kFixedRotation) : std::uint8_t(0));
+                          fixed ? std::uint8_t(kFixedTranslation | kFixedRotation)
+                                : std::uint8_t(0));
   });
 
   each_table(root, "generator", file, [&](const toml::table& t, const std::string& where) {
@@ -309,7 +326,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     const std::string type = r.choice("type", "", {"random_box"}, true);
     generate_random_box(r, s.scene, mats);
   });
-  if (s.scene.particles.size() == 0) top.fail_here("the scenario has no particles ([[particle]] or [[generator]])");
+  if (s.scene.particles.size() == 0)
+    top.fail_here("the scenario has no particles ([[particle]] or [[generator]])");
 
   std::map<std::string, long> walls;
   auto add_wall = [&](Reader& r, Wall w) {
@@ -343,7 +361,9 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
       }
       return;
     }
-    w.shape = type == "plane" ? WallShape::Plane : type == "rectangle" ? WallShape::Rectangle : WallShape::Cylinder;
+    w.shape = type == "plane"       ? WallShape::Plane
+              : type == "rectangle" ? WallShape::Rectangle
+                                    : WallShape::Cylinder;
     w.point = r.vec3("point", {}, true);
     if (w.shape == WallShape::Cylinder) {
       w.normal = r.vec3("axis", {0, 0, 1}, true);
@@ -369,7 +389,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
       w.servo.alpha = sr.positive("alpha", 0.5);
       w.servo.max_velocity = sr.positive("max_velocity", 1);
       sr.finish();
-      if (w.shape == WallShape::Plane && !(w.area > 0)) r.fail_here(where + ": a servo plane needs 'area' (m^2)");
+      if (w.shape == WallShape::Plane && !(w.area > 0))
+        r.fail_here(where + ": a servo plane needs 'area' (m^2)");
     }
     r.finish();
     if (norm(w.normal) == 0) r.fail_here(where + ": normal/axis must not be zero");
@@ -393,8 +414,10 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     p.type = r.choice("type", "", {"impact", "rolling", "incline", "settle", "energy"}, true);
     if (p.type == "impact") {
       p.a = particle_index(r, r.integer("particle", 0, true));
-      if (r.has("wall")) p.wall = wall_index(r, r.string("wall", ""));
-      else p.b = particle_index(r, r.integer("other", 0, true));
+      if (r.has("wall"))
+        p.wall = wall_index(r, r.string("wall", ""));
+      else
+        p.b = particle_index(r, r.integer("other", 0, true));
     } else if (p.type == "rolling" || p.type == "incline") {
       p.a = particle_index(r, r.integer("particle", 0, true));
       p.wall = wall_index(r, r.string("wall", "", true));
@@ -423,13 +446,16 @@ Scenario load_scenario(const std::string& path) {
 std::vector<std::unique_ptr<Probe>> make_probes(const Scenario& s) {
   std::vector<std::unique_ptr<Probe>> out;
   for (const auto& p : s.probes) {
-    if (p.type == "impact") out.push_back(make_impact_probe(std::size_t(p.a), p.b, p.wall));
-    else if (p.type == "rolling") out.push_back(make_rolling_probe(std::size_t(p.a), std::size_t(p.wall)));
+    if (p.type == "impact")
+      out.push_back(make_impact_probe(std::size_t(p.a), p.b, p.wall));
+    else if (p.type == "rolling")
+      out.push_back(make_rolling_probe(std::size_t(p.a), std::size_t(p.wall)));
     else if (p.type == "incline")
       out.push_back(make_incline_probe(std::size_t(p.a), std::size_t(p.wall), p.settle_time));
     else if (p.type == "settle")
       out.push_back(make_settle_probe(std::size_t(p.wall), p.ke_per_particle, p.min_time));
-    else if (p.type == "energy") out.push_back(make_ledger_probe());
+    else if (p.type == "energy")
+      out.push_back(make_ledger_probe());
   }
   return out;
 }

@@ -7,11 +7,13 @@
 namespace rl {
 
 std::size_t add_clump(Scene& s, const std::vector<ClumpMember>& members, double mass, const Vec3& I,
-                      const Vec3& x, const Quat& q0, std::int32_t material, const Vec3& v, const Vec3& w) {
+                      const Vec3& x, const Quat& q0, std::int32_t material, const Vec3& v,
+                      const Vec3& w) {
   if (members.empty()) throw SceneError("a clump needs at least one member sphere");
   if (!(mass > 0) || !(I.x > 0 && I.y > 0 && I.z > 0))
     throw SceneError("a clump needs a positive mass and positive principal moments of inertia");
-  if (material < 0 || std::size_t(material) >= s.materials.size()) throw SceneError("clump: unknown material");
+  if (material < 0 || std::size_t(material) >= s.materials.size())
+    throw SceneError("clump: unknown material");
   Clumps& C = s.clumps;
   const Quat q = normalized(q0);
   if (C.first.empty()) C.first.push_back(0);
@@ -30,8 +32,9 @@ std::size_t add_clump(Scene& s, const std::vector<ClumpMember>& members, double 
   for (const auto& m : members) {
     if (!(m.radius > 0)) throw SceneError("clump member: radius must be > 0");
     const Vec3 r = rotate(q, m.offset);
-    const std::size_t p = s.particles.add(x + r, m.radius, s.materials[std::size_t(material)].density, material, 3,
-                                          v + cross(w, r), w, kClumpMember);
+    const std::size_t p =
+        s.particles.add(x + r, m.radius, s.materials[std::size_t(material)].density, material, 3,
+                        v + cross(w, r), w, kClumpMember);
     // Contacts see the body's mass (reduced mass, dashpots); the member's own integration is
     // replaced by the body's.
     s.particles.mass[p] = mass;

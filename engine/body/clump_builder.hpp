@@ -13,8 +13,9 @@ struct ClumpMember {
 };
 
 // mass and principal inertia are the body's own (e.g. the SH surface times density).
-std::size_t add_clump(Scene& scene, const std::vector<ClumpMember>& members, double mass, const Vec3& inertia,
-                      const Vec3& position, const Quat& orientation, std::int32_t material,
-                      const Vec3& velocity = {}, const Vec3& angular_velocity = {});
+std::size_t add_clump(Scene& scene, const std::vector<ClumpMember>& members, double mass,
+                      const Vec3& inertia, const Vec3& position, const Quat& orientation,
+                      std::int32_t material, const Vec3& velocity = {},
+                      const Vec3& angular_velocity = {});
 
 } // namespace rl

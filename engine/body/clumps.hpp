@@ -20,9 +20,10 @@ struct Clumps {
   std::vector<Quat> orientation; // body -> world
   std::vector<double> mass;      // kg
   std::vector<Vec3> inertia;     // principal moments in the body frame, kg m^2
-  std::vector<Vec3> force, torque; // resultants of the last step (contacts on members + gravity + damping)
+  std::vector<Vec3> force,
+      torque; // resultants of the last step (contacts on members + gravity + damping)
   std::vector<std::uint32_t> first, members; // members of clump c: members[first[c] .. first[c+1])
-  std::vector<Vec3> offset;      // member centre in the body frame, one per members[] entry
+  std::vector<Vec3> offset; // member centre in the body frame, one per members[] entry
 
   std::size_t size() const { return pos.size(); }
   // Angular velocity in the world frame for angular momentum L and orientation q.

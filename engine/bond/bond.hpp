@@ -23,17 +23,17 @@ enum class BreakMode : std::uint8_t { None = 0, Tensile = 1, Shear = 2 };
 // positive, as in the thesis. Models use the fields they need; the engine itself reads only
 // `kn`, `ks`, `kr` (for the critical time step) and the damping ratios.
 struct BondParams {
-  std::string name;        // group name, e.g. "matrix"
-  double kn = 0, ks = 0;   // N/m, normal and shear stiffness of the bond (contact) spring
-  double kr = 0;           // N m/rad, rotational stiffness (parallel bond bending), 0 if none
+  std::string name;              // group name, e.g. "matrix"
+  double kn = 0, ks = 0;         // N/m, normal and shear stiffness of the bond (contact) spring
+  double kr = 0;                 // N m/rad, rotational stiffness (parallel bond bending), 0 if none
   double beta_n = 0, beta_s = 0; // damping ratios (critical = 1)
   // Strengths (new bond model, Eqs. 1-5; CBM uses phi_nt and phi_s only)
-  double phi_nt = 0;       // N, tensile strength (tension cut-off)
-  double phi_s = 0;        // N, shear strength at zero normal force (cohesion)
-  double tan_phi1 = 0;     // friction of the shear envelope below phi_ncr
-  double tan_phi2 = 0;     // friction of the shear envelope above phi_ncr
-  double phi_ncr = 0;      // N, normal force threshold of the bilinear envelope
-  double tan_phi_r = 0;    // residual friction after breakage
+  double phi_nt = 0;    // N, tensile strength (tension cut-off)
+  double phi_s = 0;     // N, shear strength at zero normal force (cohesion)
+  double tan_phi1 = 0;  // friction of the shear envelope below phi_ncr
+  double tan_phi2 = 0;  // friction of the shear envelope above phi_ncr
+  double phi_ncr = 0;   // N, normal force threshold of the bilinear envelope
+  double tan_phi_r = 0; // residual friction after breakage
   // Parallel bond (Potyondy & Cundall 2004)
   double radius_multiplier = 1, kn_bar = 0, ks_bar = 0, sigma_bar = 0, tau_bar = 0;
   // Smooth joint: the joint plane's unit normal (the bond acts along it, not the centre line)
@@ -47,29 +47,29 @@ struct BondParams {
 
 // Kinematics of a bonded pair at step n (i -> j).
 struct BondKinematics {
-  Vec3 n;           // unit vector from i to j
-  double gap;       // distance - (r_i + r_j); negative = overlap, m
-  Vec3 v_rel;       // velocity of j's contact point relative to i's, t - dt/2
-  Vec3 v_rel_now;   // the same estimated at t (for dashpots)
-  Vec3 w_rel;       // angular velocity of j minus i, t - dt/2
-  Vec3 w_twist;     // mean angular velocity of the pair
-  double ri, rj;    // radii
-  double m_eff;     // reduced mass
+  Vec3 n;         // unit vector from i to j
+  double gap;     // distance - (r_i + r_j); negative = overlap, m
+  Vec3 v_rel;     // velocity of j's contact point relative to i's, t - dt/2
+  Vec3 v_rel_now; // the same estimated at t (for dashpots)
+  Vec3 w_rel;     // angular velocity of j minus i, t - dt/2
+  Vec3 w_twist;   // mean angular velocity of the pair
+  double ri, rj;  // radii
+  double m_eff;   // reduced mass
   double dt;
 };
 
 // Per-bond state kept from step to step.
 struct BondState {
-  double fn = 0;    // normal force, compression positive
-  Vec3 fs;          // shear force on j, global frame, kept in the bond plane
-  Vec3 moment;      // bending + twisting moment on j (parallel bond), N m
-  Vec3 damp;        // previous dashpot force on j (energy ledger)
+  double fn = 0; // normal force, compression positive
+  Vec3 fs;       // shear force on j, global frame, kept in the bond plane
+  Vec3 moment;   // bending + twisting moment on j (parallel bond), N m
+  Vec3 damp;     // previous dashpot force on j (energy ledger)
   double aux[4] = {0, 0, 0, 0};
 };
 
 struct BondResult {
-  Vec3 force;        // on j (i receives -force), N
-  Vec3 moment;       // extra moment on j beyond force x lever (i receives -moment), N m
+  Vec3 force;  // on j (i receives -force), N
+  Vec3 moment; // extra moment on j beyond force x lever (i receives -moment), N m
   double e_strain = 0, de_visc = 0, de_fric = 0;
   double e_released = 0; // strain energy released at breakage this step
   BreakMode broke = BreakMode::None;
@@ -88,9 +88,9 @@ struct Crack {
 
 // Bonds as flat arrays.
 struct BondList {
-  std::vector<std::uint32_t> i, j;      // i < j
-  std::vector<std::uint8_t> model;      // index into BondModels
-  std::vector<std::uint16_t> group;     // index into the scene's bond parameter groups
+  std::vector<std::uint32_t> i, j;  // i < j
+  std::vector<std::uint8_t> model;  // index into BondModels
+  std::vector<std::uint16_t> group; // index into the scene's bond parameter groups
   std::vector<BondFamily> family;
   std::vector<std::uint8_t> intact;
   std::vector<BondState> state;

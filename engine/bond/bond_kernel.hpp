@@ -13,7 +13,8 @@ namespace rl {
 // Normal force of a bonded spring: -k_n (gap - g0+), where g0+ = max(gap at bonding, 0) is kept
 // in aux[0]: pairs bonded across a small gap start force-free, overlapping pairs keep their
 // locked-in compression.
-inline double bonded_normal_force(const BondKinematics& k, const BondParams& p, const BondState& s) {
+inline double bonded_normal_force(const BondKinematics& k, const BondParams& p,
+                                  const BondState& s) {
   return -p.kn * (k.gap - s.aux[0]);
 }
 
@@ -21,13 +22,15 @@ inline Vec3 bond_dashpot(const BondKinematics& k, const BondParams& p, bool shea
   Vec3 fd{};
   const double vn = dot(k.v_rel_now, k.n);
   if (p.beta_n > 0) fd -= k.n * (2 * p.beta_n * std::sqrt(k.m_eff * p.kn) * vn);
-  if (shear && p.beta_s > 0) fd -= (k.v_rel_now - k.n * vn) * (2 * p.beta_s * std::sqrt(k.m_eff * p.ks));
+  if (shear && p.beta_s > 0)
+    fd -= (k.v_rel_now - k.n * vn) * (2 * p.beta_s * std::sqrt(k.m_eff * p.ks));
   return fd;
 }
 
 // Intact bond: linear normal spring carrying tension, incremental shear spring (uncapped; the
 // model decides on failure). Fills force, strain energy and dashpot dissipation.
-inline void bonded_spring(const BondKinematics& k, const BondParams& p, BondState& s, BondResult& r) {
+inline void bonded_spring(const BondKinematics& k, const BondParams& p, BondState& s,
+                          BondResult& r) {
   const double vn = dot(k.v_rel, k.n);
   const Vec3 vs = k.v_rel - k.n * vn;
   s.fn = bonded_normal_force(k, p, s);
@@ -41,7 +44,8 @@ inline void bonded_spring(const BondKinematics& k, const BondParams& p, BondStat
 
 // Broken bond: a frictional linear contact (friction tan_phi_r, no tension). Separated pairs
 // carry nothing.
-inline void broken_frictional(const BondKinematics& k, const BondParams& p, BondState& s, BondResult& r) {
+inline void broken_frictional(const BondKinematics& k, const BondParams& p, BondState& s,
+                              BondResult& r) {
   r.intact_after = false;
   if (k.gap >= 0) {
     if (p.ks > 0) r.de_fric += 0.5 * norm2(s.fs) / p.ks; // shear energy left at separation

@@ -13,7 +13,8 @@ namespace rl {
 struct ContactBond {
   static constexpr std::string_view name = "contact_bond";
 
-  static void compute(const BondKinematics& k, const BondParams& p, BondState& s, bool intact, BondResult& r) {
+  static void compute(const BondKinematics& k, const BondParams& p, BondState& s, bool intact,
+                      BondResult& r) {
     if (!intact) {
       broken_frictional(k, p, s, r);
       return;

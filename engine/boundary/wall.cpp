@@ -8,9 +8,12 @@ namespace rl {
 
 double Wall::stress_area() const {
   switch (shape) {
-  case WallShape::Plane: return area;
-  case WallShape::Rectangle: return area > 0 ? area : 4 * half_u * half_v;
-  case WallShape::Cylinder: return area > 0 ? area : 2 * std::numbers::pi * radius * 2 * half_length;
+  case WallShape::Plane:
+    return area;
+  case WallShape::Rectangle:
+    return area > 0 ? area : 4 * half_u * half_v;
+  case WallShape::Cylinder:
+    return area > 0 ? area : 2 * std::numbers::pi * radius * 2 * half_length;
   }
   return 0;
 }

@@ -34,7 +34,7 @@ struct Wall {
 
   ContactParams contact; // k_n^w, k_s^w, friction, damping ratios, law
 
-  Vec3 velocity;       // prescribed translation velocity, m/s
+  Vec3 velocity;              // prescribed translation velocity, m/s
   double radial_velocity = 0; // cylinder: dR/dt, m/s
   Servo servo;
 
@@ -42,7 +42,7 @@ struct Wall {
   Vec3 force;              // total force the particles exert on the wall, N
   double normal_force = 0; // along the inward normal (cylinder: radial, outward push), N
   int contacts = 0;
-  double work = 0;         // work done by the wall on the particles so far, J
+  double work = 0; // work done by the wall on the particles so far, J
 
   double stress_area() const;
   double stress() const { return stress_area() > 0 ? normal_force / stress_area() : 0; }

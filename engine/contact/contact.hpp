@@ -10,13 +10,14 @@ namespace rl {
 
 // Geometry and kinematics of one touching contact at step n.
 struct ContactKinematics {
-  Vec3 n;          // unit normal, from body i towards body j (for a wall: from the wall to the particle, i = wall)
-  double overlap;  // > 0 when touching, m
-  Vec3 v_rel;      // velocity of j's contact point relative to i's, at t - dt/2, m/s
-  Vec3 v_rel_now;  // the same estimated at time t (for velocity-dependent forces), m/s
-  Vec3 w_twist;    // mean angular velocity of the two bodies (rigid rotation of the contact frame)
-  double m_eff;    // reduced mass m_i m_j / (m_i + m_j) (particle mass for a wall), kg
-  double dt;       // s
+  Vec3 n; // unit normal, from body i towards body j (for a wall: from the wall to the particle, i =
+          // wall)
+  double overlap; // > 0 when touching, m
+  Vec3 v_rel;     // velocity of j's contact point relative to i's, at t - dt/2, m/s
+  Vec3 v_rel_now; // the same estimated at time t (for velocity-dependent forces), m/s
+  Vec3 w_twist;   // mean angular velocity of the two bodies (rigid rotation of the contact frame)
+  double m_eff;   // reduced mass m_i m_j / (m_i + m_j) (particle mass for a wall), kg
+  double dt;      // s
 };
 
 // History a contact keeps from step to step.
@@ -50,7 +51,8 @@ inline Vec3 rotate_shear_into_plane(const Vec3& fs, const Vec3& n, const Vec3& w
 // Energy dissipated by Coulomb slip over one step: -1/2 (F_old + F_new) . v_s dt (work the
 // elastic shear force on j does on the relative motion) minus the change of its stored energy
 // (|F_new|^2 - |F_old|^2) / (2 k_s). Identically zero for a sticking contact.
-inline double slip_dissipation(const Vec3& fs_old, const Vec3& fs_new, const Vec3& vs, double ks, double dt) {
+inline double slip_dissipation(const Vec3& fs_old, const Vec3& fs_new, const Vec3& vs, double ks,
+                               double dt) {
   if (!(ks > 0)) return -0.5 * dot(fs_old + fs_new, vs) * dt;
   return -0.5 * dot(fs_old + fs_new, vs) * dt - (norm2(fs_new) - norm2(fs_old)) / (2 * ks);
 }

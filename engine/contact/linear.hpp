@@ -52,7 +52,8 @@ struct LinearContact {
     h.damp = fd;
 
     r.force = k.n * r.fn + fs + fd;
-    r.e_strain = 0.5 * (p.kn > 0 ? r.fn * r.fn / p.kn : 0) + 0.5 * (p.ks > 0 ? norm2(fs) / p.ks : 0);
+    r.e_strain =
+        0.5 * (p.kn > 0 ? r.fn * r.fn / p.kn : 0) + 0.5 * (p.ks > 0 ? norm2(fs) / p.ks : 0);
   }
 };
 

@@ -22,7 +22,8 @@ inline int contact_model_index(std::string_view name) {
   int found = -1;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     ((std::tuple_element_t<I, ContactModels>::name == name ? (found = int(I)) : 0), ...);
-  }(std::make_index_sequence<kContactModelCount>{});
+  }
+  (std::make_index_sequence<kContactModelCount>{});
   return found;
 }
 
@@ -30,16 +31,18 @@ inline std::string contact_model_names() {
   std::string s;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     ((s += (I ? ", " : "") + std::string(std::tuple_element_t<I, ContactModels>::name)), ...);
-  }(std::make_index_sequence<kContactModelCount>{});
+  }
+  (std::make_index_sequence<kContactModelCount>{});
   return s;
 }
 
-inline void dispatch_contact(std::uint8_t model, const ContactKinematics& k,
-                             const ContactParams& p, ContactHistory& h, ContactResult& r) {
+inline void dispatch_contact(std::uint8_t model, const ContactKinematics& k, const ContactParams& p,
+                             ContactHistory& h, ContactResult& r) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     ((model == I ? (std::tuple_element_t<I, ContactModels>::compute(k, p, h, r), true) : false) ||
      ...);
-  }(std::make_index_sequence<kContactModelCount>{});
+  }
+  (std::make_index_sequence<kContactModelCount>{});
 }
 
 } // namespace rl

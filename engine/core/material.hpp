@@ -9,10 +9,10 @@ namespace rl {
 
 struct Material {
   std::string name;
-  double density = 2650;     // kg/m^3
-  double kn = 1e6;           // N/m, normal stiffness of a contact between two grains of this material
-  double ks = 5e5;           // N/m, shear stiffness
-  double friction = 0.5;     // mu = tan(phi), Coulomb slip (ch. IV Eq. 3)
+  double density = 2650; // kg/m^3
+  double kn = 1e6;       // N/m, normal stiffness of a contact between two grains of this material
+  double ks = 5e5;       // N/m, shear stiffness
+  double friction = 0.5; // mu = tan(phi), Coulomb slip (ch. IV Eq. 3)
   double damping_normal = 0; // alpha_n as a ratio of critical damping (ch. IV Eq. 8)
   double damping_shear = 0;  // alpha_s as a ratio of critical damping (ch. IV Eq. 9)
   std::string contact_model = "linear";

@@ -30,8 +30,10 @@ std::size_t Particles::add(const Vec3& x, double r, double density, std::int32_t
 }
 
 void Particles::reserve(std::size_t n) {
-  for (auto* a : {&pos, &vel, &omega, &force, &torque, &ref_pos}) a->reserve(n);
-  for (auto* a : {&radius, &mass, &inv_mass, &inertia, &inv_inertia}) a->reserve(n);
+  for (auto* a : {&pos, &vel, &omega, &force, &torque, &ref_pos})
+    a->reserve(n);
+  for (auto* a : {&radius, &mass, &inv_mass, &inertia, &inv_inertia})
+    a->reserve(n);
   material.reserve(n);
   id.reserve(n);
   flags.reserve(n);

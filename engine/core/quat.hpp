@@ -12,8 +12,9 @@ struct Quat {
 };
 
 inline Quat operator*(const Quat& a, const Quat& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 inline Quat normalized(const Quat& q) {
@@ -36,6 +37,8 @@ inline Vec3 rotate(const Quat& q, const Vec3& v) {
   return v + t * q.w + cross(u, t);
 }
 
-inline Vec3 rotate_inverse(const Quat& q, const Vec3& v) { return rotate(Quat{q.w, -q.x, -q.y, -q.z}, v); }
+inline Vec3 rotate_inverse(const Quat& q, const Vec3& v) {
+  return rotate(Quat{q.w, -q.x, -q.y, -q.z}, v);
+}
 
 } // namespace rl

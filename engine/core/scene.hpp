@@ -13,15 +13,16 @@
 namespace rl {
 
 struct SceneOptions {
-  int dim = 3;                  // 3: spheres; 2: discs of unit thickness in the x-y plane
-  Vec3 gravity{0, 0, -9.81};    // m/s^2
-  double local_damping = 0;     // PFC local non-viscous damping alpha (F_d = -alpha |F| sign v)
-  double background_damping = 0; // 1/s: viscous drag F = -gamma m v, T = -gamma I w (also stops free spin)
-  double time_step = 0;         // s; 0: safety_factor x critical
-  double safety_factor = 0.3;   // of the critical step (see timestep.hpp)
-  double skin = 0;              // Verlet skin, m; 0: 0.2 x the smallest radius... (see Simulation)
+  int dim = 3;               // 3: spheres; 2: discs of unit thickness in the x-y plane
+  Vec3 gravity{0, 0, -9.81}; // m/s^2
+  double local_damping = 0;  // PFC local non-viscous damping alpha (F_d = -alpha |F| sign v)
+  double background_damping =
+      0;                // 1/s: viscous drag F = -gamma m v, T = -gamma I w (also stops free spin)
+  double time_step = 0; // s; 0: safety_factor x critical
+  double safety_factor = 0.3; // of the critical step (see timestep.hpp)
+  double skin = 0;            // Verlet skin, m; 0: 0.2 x the smallest radius... (see Simulation)
   double max_overlap_ratio = 0.5; // overlap / smaller radius above which the run is stopped
-  int threads = 0;              // OpenMP threads; 0: the runtime's default
+  int threads = 0;                // OpenMP threads; 0: the runtime's default
 };
 
 struct Scene {

@@ -19,7 +19,9 @@ namespace {
 // same for any thread count.
 constexpr std::size_t kBlock = 1024;
 
-std::size_t blocks_of(std::size_t n) { return (n + kBlock - 1) / kBlock; }
+std::size_t blocks_of(std::size_t n) {
+  return (n + kBlock - 1) / kBlock;
+}
 
 struct Timer {
   double& sink;
@@ -40,7 +42,8 @@ std::string fmt_g(double v) {
 Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   auto& opt = scene_.options;
   auto& P = scene_.particles;
-  if (opt.dim != 2 && opt.dim != 3) throw SceneError("dimension must be 2 or 3, got " + std::to_string(opt.dim));
+  if (opt.dim != 2 && opt.dim != 3)
+    throw SceneError("dimension must be 2 or 3, got " + std::to_string(opt.dim));
   if (scene_.materials.empty()) throw SceneError("the scene has no material");
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 
@@ -50,7 +53,8 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   for (std::size_t a = 0; a < nm; ++a) {
     const auto& ma = scene_.materials[a];
     if (!(ma.density > 0)) throw SceneError("material '" + ma.name + "': density must be > 0");
-    if (!(ma.kn > 0) || !(ma.ks >= 0)) throw SceneError("material '" + ma.name + "': kn must be > 0 and ks >= 0");
+    if (!(ma.kn > 0) || !(ma.ks >= 0))
+      throw SceneError("material '" + ma.name + "': kn must be > 0 and ks >= 0");
     if (!(ma.friction >= 0)) throw SceneError("material '" + ma.name + "': friction must be >= 0");
     const int model = contact_model_index(ma.contact_model);
     if (model < 0)
@@ -61,7 +65,8 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   }
   double rmin = 1e300, rsum = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    if (!(P.radius[i] > 0)) throw SceneError("particle " + std::to_string(P.id[i]) + ": radius must be > 0");
+    if (!(P.radius[i] > 0))
+      throw SceneError("particle " + std::to_string(P.id[i]) + ": radius must be > 0");
     if (P.material[i] < 0 || std::size_t(P.material[i]) >= nm)
       throw SceneError("particle " + std::to_string(P.id[i]) + ": material index out of range");
     if (!finite(P.pos[i]) || !finite(P.vel[i]) || !finite(P.omega[i]))
@@ -75,7 +80,8 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   }
   for (auto& w : scene_.walls) {
     if (!(w.contact.kn > 0)) throw SceneError("wall '" + w.name + "': kn must be > 0");
-    if (norm(w.normal) == 0) throw SceneError("wall '" + w.name + "': normal/axis must be non-zero");
+    if (norm(w.normal) == 0)
+      throw SceneError("wall '" + w.name + "': normal/axis must be non-zero");
     w.normal = normalized(w.normal);
     if (w.shape == WallShape::Rectangle && !(w.half_u > 0 && w.half_v > 0))
       throw SceneError("wall '" + w.name + "': a rectangle needs positive half extents");
@@ -83,7 +89,8 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
       throw SceneError("wall '" + w.name + "': a cylinder needs a positive radius");
     // Orthonormal in-plane axes (rectangles keep theirs if given consistently).
     Vec3 u = w.u - w.normal * dot(w.u, w.normal);
-    if (norm(u) < 1e-9) u = std::abs(w.normal.x) < 0.9 ? cross(w.normal, {1, 0, 0}) : cross(w.normal, {0, 1, 0});
+    if (norm(u) < 1e-9)
+      u = std::abs(w.normal.x) < 0.9 ? cross(w.normal, {1, 0, 0}) : cross(w.normal, {0, 1, 0});
     w.u = normalized(u);
     w.v = cross(w.normal, w.u);
   }
@@ -92,14 +99,17 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   (void)rmin;
 
   for (const auto& g : scene_.bond_groups)
-    if (!(g.kn > 0) || !(g.ks >= 0)) throw SceneError("bond group '" + g.name + "': kn must be > 0 and ks >= 0");
+    if (!(g.kn > 0) || !(g.ks >= 0))
+      throw SceneError("bond group '" + g.name + "': kn must be > 0 and ks >= 0");
   {
     BondList& B = scene_.bonds;
     for (std::size_t b = 0; b < B.size(); ++b) {
       if (B.i[b] >= P.size() || B.j[b] >= P.size() || B.i[b] == B.j[b])
         throw SceneError("bond " + std::to_string(b) + ": particle index out of range");
-      if (B.group[b] >= scene_.bond_groups.size()) throw SceneError("bond " + std::to_string(b) + ": unknown group");
-      if (B.model[b] >= kBondModelCount) throw SceneError("bond " + std::to_string(b) + ": unknown model");
+      if (B.group[b] >= scene_.bond_groups.size())
+        throw SceneError("bond " + std::to_string(b) + ": unknown group");
+      if (B.model[b] >= kBondModelCount)
+        throw SceneError("bond " + std::to_string(b) + ": unknown model");
       if (B.i[b] > B.j[b]) std::swap(B.i[b], B.j[b]);
     }
     B.force.assign(B.size(), Vec3{});
@@ -109,9 +119,11 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   {
     const Clumps& K = scene_.clumps;
     if (K.size() > 0 && opt.dim != 3) throw SceneError("clumps need dimension 3");
-    if (K.size() > 0 && K.first.size() != K.size() + 1) throw SceneError("clumps: inconsistent member lists");
+    if (K.size() > 0 && K.first.size() != K.size() + 1)
+      throw SceneError("clumps: inconsistent member lists");
     for (std::uint32_t m : K.members)
-      if (m >= P.size() || !(P.flags[m] & kClumpMember)) throw SceneError("clumps: a member is not a clump particle");
+      if (m >= P.size() || !(P.flags[m] & kClumpMember))
+        throw SceneError("clumps: a member is not a clump particle");
   }
   clump_acc_.assign(scene_.clumps.size(), Vec3{});
   acc_prev_.assign(P.size(), Vec3{});
@@ -132,13 +144,16 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
 void Simulation::set_time_step(double dt) {
   if (!(dt > 0)) throw SceneError("time_step must be > 0, got " + fmt_g(dt));
   if (dt > dt_critical_)
-    throw SceneError("time_step " + fmt_g(dt) + " s is above the critical step " + fmt_g(dt_critical_) +
-                     " s (min over particles of sqrt(m/k), translation and rotation); use at most " +
-                     fmt_g(dt_critical_) + " s or set safety_factor instead");
+    throw SceneError(
+        "time_step " + fmt_g(dt) + " s is above the critical step " + fmt_g(dt_critical_) +
+        " s (min over particles of sqrt(m/k), translation and rotation); use at most " +
+        fmt_g(dt_critical_) + " s or set safety_factor instead");
   dt_ = dt;
 }
 
-void Simulation::set_reference() { scene_.particles.ref_pos = scene_.particles.pos; }
+void Simulation::set_reference() {
+  scene_.particles.ref_pos = scene_.particles.pos;
+}
 
 void Simulation::compute_critical_dt(bool initial) {
   const auto& P = scene_.particles;
@@ -249,7 +264,8 @@ void Simulation::rebuild() {
       std::uint32_t o = old.first[i];
       const std::uint32_t oe = old.first[i + 1];
       for (std::uint32_t p = next.first[i]; p < next.first[i + 1]; ++p) {
-        while (o < oe && old.j[o] < next.j[p]) ++o;
+        while (o < oe && old.j[o] < next.j[p])
+          ++o;
         if (o < oe && old.j[o] == next.j[p]) {
           next.history[p] = old.history[o];
           next.touching[p] = old.touching[o];
@@ -265,7 +281,8 @@ void Simulation::rebuild() {
     ++adj_first_[contacts_.i[p] + 1];
     ++adj_first_[contacts_.j[p] + 1];
   }
-  for (std::size_t k = 0; k < n; ++k) adj_first_[k + 1] += adj_first_[k];
+  for (std::size_t k = 0; k < n; ++k)
+    adj_first_[k + 1] += adj_first_[k];
   adj_.resize(2 * np);
   {
     std::vector<std::uint32_t> fill(adj_first_.begin(), adj_first_.end() - 1);
@@ -280,13 +297,15 @@ void Simulation::rebuild() {
     const Wall& wall = scene_.walls[w];
     std::vector<std::uint8_t> near(n);
 #pragma omp parallel for schedule(static) if (n > 4096)
-    for (std::size_t k = 0; k < n; ++k) near[k] = wall_gap(wall, P.pos[k], P.radius[k]) < skin_;
+    for (std::size_t k = 0; k < n; ++k)
+      near[k] = wall_gap(wall, P.pos[k], P.radius[k]) < skin_;
     WallContacts next_w;
     const WallContacts& old_w = wall_contacts_[w];
     std::size_t o = 0;
     for (std::size_t k = 0; k < n; ++k) {
       if (!near[k]) continue;
-      while (o < old_w.particle.size() && old_w.particle[o] < k) ++o;
+      while (o < old_w.particle.size() && old_w.particle[o] < k)
+        ++o;
       next_w.particle.push_back(std::uint32_t(k));
       const bool had = o < old_w.particle.size() && old_w.particle[o] == k;
       next_w.history.push_back(had ? old_w.history[o] : ContactHistory{});
@@ -347,7 +366,8 @@ void Simulation::contact_stage() {
       ContactKinematics k;
       k.n = dist > 0 ? d / dist : Vec3{0, 0, 1};
       k.overlap = rs - dist;
-      if (k.overlap > max_ratio * std::min(P.radius[i], P.radius[j]) && bad == 0) bad = double(p) + 1;
+      if (k.overlap > max_ratio * std::min(P.radius[i], P.radius[j]) && bad == 0)
+        bad = double(p) + 1;
       const double li = P.radius[i] - 0.5 * k.overlap, lj = P.radius[j] - 0.5 * k.overlap;
       const Vec3 vci = P.vel[i] + cross(P.omega[i], k.n * li);
       const Vec3 vcj = P.vel[j] - cross(P.omega[j], k.n * lj);
@@ -392,11 +412,13 @@ void Simulation::contact_stage() {
       const std::size_t p = std::size_t(block_buf_[4 * b + 3] - 1);
       const auto i = C.i[p], j = C.j[p];
       const double ov = P.radius[i] + P.radius[j] - norm(P.pos[j] - P.pos[i]);
-      throw InstabilityError("exploding overlap at step " + std::to_string(step_) + " (t = " + fmt_g(time_) +
-                             " s): particles " + std::to_string(P.id[i]) + " and " + std::to_string(P.id[j]) +
-                             " overlap by " + fmt_g(ov) + " m, more than " + fmt_g(max_ratio) +
-                             " of the smaller radius; time step " + fmt_g(dt_) + " s vs current critical " +
-                             fmt_g(dt_critical_now_) + " s — reduce the time step, the velocities or raise the stiffness");
+      throw InstabilityError("exploding overlap at step " + std::to_string(step_) +
+                             " (t = " + fmt_g(time_) + " s): particles " + std::to_string(P.id[i]) +
+                             " and " + std::to_string(P.id[j]) + " overlap by " + fmt_g(ov) +
+                             " m, more than " + fmt_g(max_ratio) +
+                             " of the smaller radius; time step " + fmt_g(dt_) +
+                             " s vs current critical " + fmt_g(dt_critical_now_) +
+                             " s — reduce the time step, the velocities or raise the stiffness");
     }
   }
 
@@ -457,7 +479,8 @@ void Simulation::wall_stage() {
         k.v_rel_now = k.v_rel;
         if (wall.contact.beta_n > 0 || wall.contact.beta_s > 0) {
           const double h = 0.5 * dt;
-          k.v_rel_now = P.vel[i] + acc_prev_[i] * h - cross(P.omega[i] + alpha_prev_[i] * h, k.n * lp) - v_wall;
+          k.v_rel_now = P.vel[i] + acc_prev_[i] * h -
+                        cross(P.omega[i] + alpha_prev_[i] * h, k.n * lp) - v_wall;
         }
         ContactResult r;
         dispatch_contact(wall.contact.model, k, wall.contact, h, r);
@@ -476,7 +499,8 @@ void Simulation::wall_stage() {
     }
     double sum[kF] = {};
     for (std::size_t b = 0; b < nb; ++b)
-      for (int q = 0; q < kF; ++q) sum[q] += buf[kF * b + q];
+      for (int q = 0; q < kF; ++q)
+        sum[q] += buf[kF * b + q];
     strain_now_ += sum[0];
     acc_.dissipated_viscous += sum[1];
     acc_.dissipated_friction += sum[2];
@@ -511,7 +535,8 @@ void Simulation::integrate_stage() {
   // unbalanced force; it dissipates F_d . v over the step.
   auto damp = [alpha](const Vec3& f, const Vec3& v) {
     Vec3 d;
-    for (int a = 0; a < 3; ++a) d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
+    for (int a = 0; a < 3; ++a)
+      d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
     return d;
   };
 
@@ -572,11 +597,13 @@ void Simulation::integrate_stage() {
     disp2 = std::max(disp2, buf[kF * b + 1]);
     if (!std::isfinite(buf[kF * b + 2])) {
       std::size_t i = b * kBlock;
-      while (i + 1 < std::min(n, (b + 1) * kBlock) && finite(P.pos[i]) && finite(P.omega[i])) ++i;
-      throw InstabilityError("non-finite state (NaN/Inf) of particle " + std::to_string(P.id[i]) + " at step " +
-                             std::to_string(step_) + " (t = " + fmt_g(time_) + " s): time step " + fmt_g(dt_) +
-                             " s, current critical step " + fmt_g(dt_critical_now_) +
-                             " s; forces on it " + fmt_g(norm(P.force[i])) + " N");
+      while (i + 1 < std::min(n, (b + 1) * kBlock) && finite(P.pos[i]) && finite(P.omega[i]))
+        ++i;
+      throw InstabilityError("non-finite state (NaN/Inf) of particle " + std::to_string(P.id[i]) +
+                             " at step " + std::to_string(step_) + " (t = " + fmt_g(time_) +
+                             " s): time step " + fmt_g(dt_) + " s, current critical step " +
+                             fmt_g(dt_critical_now_) + " s; forces on it " +
+                             fmt_g(norm(P.force[i])) + " N");
     }
   }
   acc_.strain = strain_now_;
@@ -596,8 +623,10 @@ void Simulation::move_walls() {
       const double err = wall.servo.target_stress - wall.stress();
       const double vmax = wall.servo.max_velocity;
       const double v = std::clamp(G * err, -vmax, vmax);
-      if (wall.shape == WallShape::Cylinder) wall.radial_velocity = -v;
-      else wall.velocity = wall.normal * v;
+      if (wall.shape == WallShape::Cylinder)
+        wall.radial_velocity = -v;
+      else
+        wall.velocity = wall.normal * v;
     }
     wall.point += wall.velocity * dt;
     if (wall.shape == WallShape::Cylinder) wall.radius += wall.radial_velocity * dt;
@@ -608,7 +637,8 @@ void Simulation::move_walls() {
 void Simulation::step() {
   if (!need_rebuild_) {
     double wall_max = 0;
-    for (double s : wall_shift_) wall_max = std::max(wall_max, s);
+    for (double s : wall_shift_)
+      wall_max = std::max(wall_max, s);
     const double d = std::sqrt(max_disp2_);
     need_rebuild_ = 2 * d > skin_ || d + wall_max > skin_;
   }
@@ -675,9 +705,11 @@ Ledger Simulation::ledger() const {
 
 std::size_t Simulation::touching_contacts() const {
   std::size_t c = 0;
-  for (auto t : contacts_.touching) c += t;
+  for (auto t : contacts_.touching)
+    c += t;
   for (const auto& w : wall_contacts_)
-    for (auto t : w.touching) c += t;
+    for (auto t : w.touching)
+      c += t;
   return c;
 }
 
@@ -704,7 +736,8 @@ void Simulation::clump_stage() {
   const bool first = step_ == 0; // v(0) -> v(-dt/2), as for particles
   auto damp = [alpha](const Vec3& f, const Vec3& v) {
     Vec3 d;
-    for (int a = 0; a < 3; ++a) d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
+    for (int a = 0; a < 3; ++a)
+      d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
     return d;
   };
   double disp2 = max_disp2_, local = 0;
@@ -750,9 +783,9 @@ void Simulation::clump_stage() {
       disp2 = std::max(disp2, norm2(P.pos[m] - pos_at_build_[m]));
     }
     if (!finite(K.pos[c]) || !finite(K.ang_mom[c]))
-      throw InstabilityError("non-finite state (NaN/Inf) of clump " + std::to_string(c) + " at step " +
-                             std::to_string(step_) + ": time step " + fmt_g(dt_) + " s, current critical step " +
-                             fmt_g(dt_critical_now_) + " s");
+      throw InstabilityError("non-finite state (NaN/Inf) of clump " + std::to_string(c) +
+                             " at step " + std::to_string(step_) + ": time step " + fmt_g(dt_) +
+                             " s, current critical step " + fmt_g(dt_critical_now_) + " s");
   }
   acc_.dissipated_local += local;
   max_disp2_ = disp2;
@@ -762,13 +795,16 @@ void Simulation::index_bonds() {
   const BondList& B = scene_.bonds;
   const std::size_t n = scene_.particles.size(), nb = B.size();
   bond_keys_.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b) bond_keys_[b] = std::uint64_t(B.i[b]) << 32 | B.j[b];
+  for (std::size_t b = 0; b < nb; ++b)
+    bond_keys_[b] = std::uint64_t(B.i[b]) << 32 | B.j[b];
   std::sort(bond_keys_.begin(), bond_keys_.end());
   if (std::adjacent_find(bond_keys_.begin(), bond_keys_.end()) != bond_keys_.end())
     throw SceneError("two bonds join the same pair of particles");
   bond_adj_first_.assign(n + 1, 0);
-  for (std::size_t b = 0; b < nb; ++b) ++bond_adj_first_[B.i[b] + 1], ++bond_adj_first_[B.j[b] + 1];
-  for (std::size_t k = 0; k < n; ++k) bond_adj_first_[k + 1] += bond_adj_first_[k];
+  for (std::size_t b = 0; b < nb; ++b)
+    ++bond_adj_first_[B.i[b] + 1], ++bond_adj_first_[B.j[b] + 1];
+  for (std::size_t k = 0; k < n; ++k)
+    bond_adj_first_[k + 1] += bond_adj_first_[k];
   bond_adj_.resize(2 * nb);
   std::vector<std::uint32_t> fill(bond_adj_first_.begin(), bond_adj_first_.end() - 1);
   for (std::size_t b = 0; b < nb; ++b) {
@@ -778,10 +814,11 @@ void Simulation::index_bonds() {
   bonds_indexed_ = true;
 }
 
-std::size_t Simulation::add_bond(std::uint32_t i, std::uint32_t j, std::uint8_t model, std::uint16_t group,
-                                 BondFamily family) {
+std::size_t Simulation::add_bond(std::uint32_t i, std::uint32_t j, std::uint8_t model,
+                                 std::uint16_t group, BondFamily family) {
   auto& P = scene_.particles;
-  if (i == j || i >= P.size() || j >= P.size()) throw SceneError("add_bond: particle index out of range");
+  if (i == j || i >= P.size() || j >= P.size())
+    throw SceneError("add_bond: particle index out of range");
   if (model >= kBondModelCount)
     throw SceneError("add_bond: unknown bond model index (known: " + bond_model_names() + ")");
   if (group >= scene_.bond_groups.size()) throw SceneError("add_bond: unknown bond group index");
@@ -808,7 +845,8 @@ std::size_t Simulation::add_bond(std::uint32_t i, std::uint32_t j, std::uint8_t 
 std::size_t Simulation::bond_contacts(double gap_tolerance, std::uint8_t model, std::uint16_t group,
                                       BondFamily family) {
   if (gap_tolerance > skin_)
-    throw SceneError("bond_contacts: the gap tolerance must not exceed the Verlet skin (" + fmt_g(skin_) + " m)");
+    throw SceneError("bond_contacts: the gap tolerance must not exceed the Verlet skin (" +
+                     fmt_g(skin_) + " m)");
   if (need_rebuild_ || !bonds_indexed_) rebuild();
   const auto& P = scene_.particles;
   const ContactList C = contacts_; // copy: add_bond invalidates nothing here, but stay simple
@@ -825,7 +863,8 @@ std::size_t Simulation::bond_contacts(double gap_tolerance, std::uint8_t model, 
   index_bonds();
   rebuild();
   compute_critical_dt(true);
-  if (dt_ > dt_critical_) dt_ = scene_.options.time_step > 0 ? dt_ : scene_.options.safety_factor * dt_critical_;
+  if (dt_ > dt_critical_)
+    dt_ = scene_.options.time_step > 0 ? dt_ : scene_.options.safety_factor * dt_critical_;
   return made;
 }
 
@@ -872,8 +911,8 @@ void Simulation::bond_stage() {
       if (intact && r.broke != BreakMode::None) {
         B.intact[q] = 0;
         block_cracks[b].push_back(Crack{time_, P.pos[i] + k.n * li, k.n,
-                                        g.radius_multiplier * std::min(k.ri, k.rj), r.broke, B.family[q],
-                                        B.model[q], P.id[i], P.id[j]});
+                                        g.radius_multiplier * std::min(k.ri, k.rj), r.broke,
+                                        B.family[q], B.model[q], P.id[i], P.id[j]});
       }
       B.force[q] = r.force;
       B.torque_j[q] = cross(k.n * (-lj), r.force) + r.moment;
@@ -912,7 +951,8 @@ void Simulation::bond_stage() {
 
 std::size_t BondList::intact_count() const {
   std::size_t c = 0;
-  for (auto v : intact) c += v;
+  for (auto v : intact)
+    c += v;
   return c;
 }
 

@@ -18,15 +18,15 @@ namespace rl {
 struct ContactList {
   std::vector<std::uint32_t> i, j;
   std::vector<ContactHistory> history;
-  std::vector<Vec3> force;              // on j (i receives -force), N
+  std::vector<Vec3> force; // on j (i receives -force), N
   // Torques: both are lever x force along the same normal, so one vector n x F and the two lever
   // arms suffice: torque on i = -lever[2p] (n x F), on j = -lever[2p+1] (n x F).
-  std::vector<Vec3> n_cross_f;          // N
-  std::vector<double> lever;            // m, two per pair
-  std::vector<double> fn;               // elastic normal force, compression positive
+  std::vector<Vec3> n_cross_f; // N
+  std::vector<double> lever;   // m, two per pair
+  std::vector<double> fn;      // elastic normal force, compression positive
   std::vector<std::uint8_t> touching;
-  std::vector<std::uint8_t> bonded;     // the pair has a bond: the bond model acts, not this list
-  std::vector<std::uint32_t> first;     // pairs of smaller index i: first[i] .. first[i+1]
+  std::vector<std::uint8_t> bonded; // the pair has a bond: the bond model acts, not this list
+  std::vector<std::uint32_t> first; // pairs of smaller index i: first[i] .. first[i+1]
   std::size_t size() const { return i.size(); }
 };
 
@@ -49,7 +49,8 @@ public:
 
   void step();
   void run_steps(std::uint64_t n) {
-    for (std::uint64_t k = 0; k < n; ++k) step();
+    for (std::uint64_t k = 0; k < n; ++k)
+      step();
   }
 
   double dt() const { return dt_; }
@@ -120,15 +121,16 @@ private:
   std::vector<ContactParams> pair_params_;
   ContactList contacts_;
   std::vector<WallContacts> wall_contacts_;
-  std::vector<std::uint32_t> adj_first_, adj_;   // per particle: its pairs (pair << 1 | is_j)
+  std::vector<std::uint32_t> adj_first_, adj_; // per particle: its pairs (pair << 1 | is_j)
   std::vector<std::uint32_t> bond_adj_first_, bond_adj_; // the same for bonds
-  std::vector<std::uint64_t> bond_keys_;         // sorted (i << 32 | j) of all bonds
+  std::vector<std::uint64_t> bond_keys_;                 // sorted (i << 32 | j) of all bonds
   bool bonds_indexed_ = false;
   std::vector<Crack> cracks_;
   std::vector<Vec3> pos_at_build_;
-  std::vector<Vec3> acc_prev_, alpha_prev_;       // accelerations of the last step (dashpot velocity estimate)
-  std::vector<Vec3> clump_acc_;                   // clumps: acceleration of the last step
-  std::vector<double> wall_shift_;               // wall motion since the last build
+  std::vector<Vec3> acc_prev_,
+      alpha_prev_;                 // accelerations of the last step (dashpot velocity estimate)
+  std::vector<Vec3> clump_acc_;    // clumps: acceleration of the last step
+  std::vector<double> wall_shift_; // wall motion since the last build
   double skin_ = 0;
   double dt_ = 0, dt_critical_ = 0, dt_critical_now_ = 0;
   double time_ = 0;

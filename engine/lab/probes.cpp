@@ -65,12 +65,15 @@ public:
     r["steps_per_contact"] = tc / s.dt();
     if (!impacts_.empty()) {
       const auto& f = impacts_.front();
-      r["measured"] = {{"restitution", f.e}, {"contact_duration", f.duration},
-                       {"approach_velocity", f.v_in}, {"rebound_velocity", f.v_out}};
+      r["measured"] = {{"restitution", f.e},
+                       {"contact_duration", f.duration},
+                       {"approach_velocity", f.v_in},
+                       {"rebound_velocity", f.v_out}};
       r["relative_error"] = {{"restitution", rel_err(f.e, e)},
                              {"contact_duration", rel_err(f.duration, tc)}};
       double emin = 1e300, emax = -1e300;
-      for (const auto& i : impacts_) emin = std::min(emin, i.e), emax = std::max(emax, i.e);
+      for (const auto& i : impacts_)
+        emin = std::min(emin, i.e), emax = std::max(emax, i.e);
       r["restitution_range"] = {emin, emax};
     }
     return r;
@@ -201,7 +204,8 @@ public:
     const double theta = std::acos(std::clamp(cos_t, -1.0, 1.0));
     const double mu = w.contact.mu;
     const bool rolls = mu >= 2.0 / 7.0 * std::tan(theta);
-    const double a_an = rolls ? 5.0 / 7.0 * gm * std::sin(theta) : gm * (std::sin(theta) - mu * cos_t);
+    const double a_an =
+        rolls ? 5.0 / 7.0 * gm * std::sin(theta) : gm * (std::sin(theta) - mu * cos_t);
     json r;
     r["theta_deg"] = theta * 180 / std::numbers::pi;
     r["friction"] = mu;
@@ -209,7 +213,8 @@ public:
     if (n_ > 2) {
       const double a = (n_ * stv_ - st_ * sv_) / (n_ * stt_ - st_ * st_);
       const double share = steps_ > 0 ? sliding_ / steps_ : 0;
-      r["measured"] = {{"regime", share > 0.5 ? "sliding" : "rolling"}, {"acceleration", a},
+      r["measured"] = {{"regime", share > 0.5 ? "sliding" : "rolling"},
+                       {"acceleration", a},
                        {"sliding_share", share}};
       r["relative_error"] = {{"acceleration", rel_err(a, a_an)}};
     }
@@ -244,10 +249,12 @@ public:
   json results(const Simulation& s) const override {
     json r;
     r["settled"] = settled_;
-    r["kinetic_energy_per_particle"] = s.ledger().kinetic() / double(std::max<std::size_t>(1, s.particles().size()));
+    r["kinetic_energy_per_particle"] =
+        s.ledger().kinetic() / double(std::max<std::size_t>(1, s.particles().size()));
     r["kinetic_energy_threshold"] = ke_;
     r["weight"] = weight(s);
-    r["measured"] = {{"floor_load", s.walls()[floor_].normal_force}, {"floor_load_ratio", ratio(s)}};
+    r["measured"] = {{"floor_load", s.walls()[floor_].normal_force},
+                     {"floor_load_ratio", ratio(s)}};
     r["analytic"] = {{"floor_load", weight(s)}, {"floor_load_ratio", 1.0}};
     r["relative_error"] = {{"floor_load", ratio(s) - 1}};
     return r;
@@ -321,6 +328,8 @@ std::unique_ptr<Probe> make_incline_probe(std::size_t p, std::size_t w, double s
 std::unique_ptr<Probe> make_settle_probe(std::size_t floor, double ke, double t) {
   return std::make_unique<SettleProbe>(floor, ke, t);
 }
-std::unique_ptr<Probe> make_ledger_probe() { return std::make_unique<LedgerProbe>(); }
+std::unique_ptr<Probe> make_ledger_probe() {
+  return std::make_unique<LedgerProbe>();
+}
 
 } // namespace rl

@@ -16,7 +16,8 @@
 
 namespace rl {
 
-RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, const RunOptions& opt) {
+RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
+               const RunOptions& opt) {
   namespace fs = std::filesystem;
   RunOutcome out;
   const auto t0 = std::chrono::steady_clock::now();
@@ -27,13 +28,18 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, con
   if (total == 0) throw SceneError("the run has neither a duration nor a step limit");
 
   std::vector<Probe*> raw;
-  for (auto& p : probes) raw.push_back(p.get());
+  for (auto& p : probes)
+    raw.push_back(p.get());
 
   const double hist_dt = opt.history_interval > 0 ? opt.history_interval : total * dt / 200.0;
   const std::uint64_t hist_every =
-      opt.history_interval < 0 ? 0 : std::max<std::uint64_t>(1, std::uint64_t(std::llround(hist_dt / dt)));
+      opt.history_interval < 0
+          ? 0
+          : std::max<std::uint64_t>(1, std::uint64_t(std::llround(hist_dt / dt)));
   const std::uint64_t snap_every =
-      opt.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(opt.snapshot_interval / dt))) : 0;
+      opt.snapshot_interval > 0
+          ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(opt.snapshot_interval / dt)))
+          : 0;
 
   std::optional<HistoryWriter> history;
   if (hist_every) history.emplace((fs::path(opt.out_dir) / "history.csv").string(), sim, raw);
@@ -59,7 +65,8 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, con
     ++out.snapshots;
   };
 
-  for (auto* p : raw) p->on_start(sim);
+  for (auto* p : raw)
+    p->on_start(sim);
   if (snap_every) snapshot();
   const std::uint64_t progress_every = std::max<std::uint64_t>(1, total / 500);
   try {
@@ -76,7 +83,8 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes, con
         if (cracks) cracks->flush(sim);
       }
       if (snap_every && (k % snap_every == 0 || last)) snapshot();
-      if (opt.progress && (k % progress_every == 0 || last)) opt.progress(sim, double(k) / double(total));
+      if (opt.progress && (k % progress_every == 0 || last))
+        opt.progress(sim, double(k) / double(total));
       if (stop) {
         out.status = "stopped_by_probe";
         break;
@@ -100,7 +108,9 @@ nlohmann::json walls_json(const Simulation& sim) {
   for (const auto& w : sim.walls()) {
     nlohmann::json j;
     j["name"] = w.name;
-    j["type"] = w.shape == WallShape::Plane ? "plane" : w.shape == WallShape::Rectangle ? "rectangle" : "cylinder";
+    j["type"] = w.shape == WallShape::Plane       ? "plane"
+                : w.shape == WallShape::Rectangle ? "rectangle"
+                                                  : "cylinder";
     j["point"] = v(w.point);
     j[w.shape == WallShape::Cylinder ? "axis" : "normal"] = v(w.normal);
     if (w.shape == WallShape::Rectangle) {
@@ -139,9 +149,12 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
   s["touching_contacts"] = sim.touching_contacts();
   if (!sim.bonds().i.empty()) {
     std::size_t tensile = 0;
-    for (const auto& c : sim.cracks()) tensile += c.mode == BreakMode::Tensile;
-    s["bonds"] = {{"total", sim.bonds().size()}, {"intact", sim.bonds().intact_count()},
-                  {"cracks", sim.cracks().size()}, {"tensile_cracks", tensile},
+    for (const auto& c : sim.cracks())
+      tensile += c.mode == BreakMode::Tensile;
+    s["bonds"] = {{"total", sim.bonds().size()},
+                  {"intact", sim.bonds().intact_count()},
+                  {"cracks", sim.cracks().size()},
+                  {"tensile_cracks", tensile},
                   {"shear_cracks", sim.cracks().size() - tensile}};
   }
   s["threads"] = omp_get_max_threads();
@@ -149,7 +162,11 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
   s["particle_steps_per_second"] =
       o.wall_seconds > 0 ? double(sim.particles().size()) * double(o.steps) / o.wall_seconds : 0;
   const auto& T = sim.stage_times();
-  s["stage_seconds"] = {{"search", T.search}, {"contacts", T.contacts}, {"bonds", T.bonds}, {"walls", T.walls}, {"integrate", T.integrate}};
+  s["stage_seconds"] = {{"search", T.search},
+                        {"contacts", T.contacts},
+                        {"bonds", T.bonds},
+                        {"walls", T.walls},
+                        {"integrate", T.integrate}};
   s["outputs"] = {{"snapshots", o.snapshots}, {"history_rows", o.history_rows}};
   const Ledger L = sim.ledger();
   s["energy"] = {{"time", sim.ledger_time()},
@@ -164,7 +181,8 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
                  {"wall_work", L.wall_work},
                  {"total", L.total()}};
   nlohmann::json r = nlohmann::json::object();
-  for (const auto& p : probes) r[p->name()] = p->results(sim);
+  for (const auto& p : probes)
+    r[p->name()] = p->results(sim);
   s["results"] = r;
   s["walls"] = walls_json(sim);
   return s;

@@ -18,12 +18,12 @@ namespace rl {
 class Simulation;
 
 struct RunOptions {
-  double duration = 0;         // simulated time, s (the run also ends when a probe asks)
-  std::uint64_t max_steps = 0; // 0: no limit besides the duration
-  double history_interval = 0; // s between history rows; 0: 200 rows over the run; < 0: none
+  double duration = 0;          // simulated time, s (the run also ends when a probe asks)
+  std::uint64_t max_steps = 0;  // 0: no limit besides the duration
+  double history_interval = 0;  // s between history rows; 0: 200 rows over the run; < 0: none
   double snapshot_interval = 0; // s between snapshots; 0: none
   bool contact_snapshots = false;
-  std::string out_dir;          // where outputs go (must exist)
+  std::string out_dir; // where outputs go (must exist)
   // Called about every 0.2% of the run and at the end, with the fraction done.
   std::function<void(const Simulation&, double)> progress;
   // Called after each particle snapshot is written (e.g. to render a frame).

@@ -24,9 +24,10 @@ void CrackWriter::flush(const Simulation& sim) {
   const auto& cracks = sim.cracks();
   for (; written_ < cracks.size(); ++written_) {
     const Crack& c = cracks[written_];
-    std::fprintf(f_, "%.10g,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%.8g,%s,%s,%s,%lld,%lld\n", c.time, c.point.x,
-                 c.point.y, c.point.z, c.normal.x, c.normal.y, c.normal.z, c.radius,
-                 c.mode == BreakMode::Tensile ? "tensile" : "shear", c.family == BondFamily::Joint ? "joint" : "matrix",
+    std::fprintf(f_, "%.10g,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%.8g,%s,%s,%s,%lld,%lld\n", c.time,
+                 c.point.x, c.point.y, c.point.z, c.normal.x, c.normal.y, c.normal.z, c.radius,
+                 c.mode == BreakMode::Tensile ? "tensile" : "shear",
+                 c.family == BondFamily::Joint ? "joint" : "matrix",
                  bond_model_name(c.model).c_str(), (long long)c.a, (long long)c.b);
   }
   std::fflush(f_);

@@ -14,16 +14,30 @@ HistoryWriter::HistoryWriter(const std::string& path, const Simulation& sim,
     : probes_(probes) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  columns_ = {"step", "time", "kinetic_translation", "kinetic_rotation", "strain", "potential",
-              "dissipated_viscous", "dissipated_friction", "dissipated_local", "dissipated_bond",
-              "wall_work", "ledger_total", "contacts"};
-  if (!sim.bonds().i.empty()) columns_.insert(columns_.end(), {"bonds_intact", "cracks_tensile", "cracks_shear"});
+  columns_ = {"step",
+              "time",
+              "kinetic_translation",
+              "kinetic_rotation",
+              "strain",
+              "potential",
+              "dissipated_viscous",
+              "dissipated_friction",
+              "dissipated_local",
+              "dissipated_bond",
+              "wall_work",
+              "ledger_total",
+              "contacts"};
+  if (!sim.bonds().i.empty())
+    columns_.insert(columns_.end(), {"bonds_intact", "cracks_tensile", "cracks_shear"});
   for (const auto& w : sim.walls()) {
-    for (const char* q : {"_fx", "_fy", "_fz", "_normal_force", "_stress", "_x", "_y", "_z", "_radius"})
+    for (const char* q :
+         {"_fx", "_fy", "_fz", "_normal_force", "_stress", "_x", "_y", "_z", "_radius"})
       columns_.push_back("wall_" + w.name + q);
   }
-  for (auto* p : probes_) p->columns(columns_);
-  for (std::size_t c = 0; c < columns_.size(); ++c) std::fprintf(f_, c ? ",%s" : "%s", columns_[c].c_str());
+  for (auto* p : probes_)
+    p->columns(columns_);
+  for (std::size_t c = 0; c < columns_.size(); ++c)
+    std::fprintf(f_, c ? ",%s" : "%s", columns_[c].c_str());
   std::fprintf(f_, "\n");
   std::fflush(f_);
 }
@@ -35,21 +49,35 @@ HistoryWriter::~HistoryWriter() {
 void HistoryWriter::write(const Simulation& sim) {
   const Ledger L = sim.ledger();
   row_.clear();
-  row_ = {double(sim.steps()), sim.ledger_time(), L.kinetic_translation, L.kinetic_rotation,
-          L.strain, L.potential, L.dissipated_viscous, L.dissipated_friction, L.dissipated_local,
-          L.dissipated_bond, L.wall_work, L.total(), double(sim.touching_contacts())};
+  row_ = {double(sim.steps()),
+          sim.ledger_time(),
+          L.kinetic_translation,
+          L.kinetic_rotation,
+          L.strain,
+          L.potential,
+          L.dissipated_viscous,
+          L.dissipated_friction,
+          L.dissipated_local,
+          L.dissipated_bond,
+          L.wall_work,
+          L.total(),
+          double(sim.touching_contacts())};
   if (!sim.bonds().i.empty()) {
     double tensile = 0;
-    for (const auto& c : sim.cracks()) tensile += c.mode == BreakMode::Tensile;
-    row_.insert(row_.end(), {double(sim.bonds().intact_count()), tensile, double(sim.cracks().size()) - tensile});
+    for (const auto& c : sim.cracks())
+      tensile += c.mode == BreakMode::Tensile;
+    row_.insert(row_.end(), {double(sim.bonds().intact_count()), tensile,
+                             double(sim.cracks().size()) - tensile});
   }
   for (const auto& w : sim.walls()) {
     row_.insert(row_.end(), {w.force.x, w.force.y, w.force.z, w.normal_force, w.stress(), w.point.x,
                              w.point.y, w.point.z, w.radius});
   }
-  for (auto* p : probes_) p->values(sim, row_);
+  for (auto* p : probes_)
+    p->values(sim, row_);
   std::fprintf(f_, "%.0f", row_[0]);
-  for (std::size_t c = 1; c < row_.size(); ++c) std::fprintf(f_, ",%.10g", row_[c]);
+  for (std::size_t c = 1; c < row_.size(); ++c)
+    std::fprintf(f_, ",%.10g", row_[c]);
   std::fprintf(f_, "\n");
   std::fflush(f_);
   ++rows_;

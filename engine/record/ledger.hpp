@@ -7,8 +7,8 @@ namespace rl {
 struct Ledger {
   double kinetic_translation = 0; // 1/2 sum m v^2 (Eq. 6)
   double kinetic_rotation = 0;    // 1/2 sum I w.w (Eq. 6)
-  double strain = 0;              // 1/2 sum (F_n^2/k_n + F_s^2/k_s) over contacts and wall contacts (Eq. 7)
-  double potential = 0;           // gravity: -sum m g.x (body work E_b of Eq. 5 as stored energy)
+  double strain = 0;    // 1/2 sum (F_n^2/k_n + F_s^2/k_s) over contacts and wall contacts (Eq. 7)
+  double potential = 0; // gravity: -sum m g.x (body work E_b of Eq. 5 as stored energy)
   double dissipated_viscous = 0;  // contact dashpots (Eqs. 8-9), cumulative
   double dissipated_friction = 0; // Coulomb slip, cumulative
   double dissipated_local = 0;    // local non-viscous and background damping, cumulative

@@ -20,8 +20,10 @@ public:
   template <class T>
   std::string array(const char* type, const std::string& name, int comps, const std::vector<T>& v) {
     std::ostringstream x;
+    // NumberOfTuples is required for field data (VTK's reader ignores a TIME array without it).
     x << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
-      << "\" format=\"appended\" offset=\"" << blob_.size() << "\"/>\n";
+      << "\" NumberOfTuples=\"" << v.size() / std::size_t(comps) << "\" format=\"appended\" offset=\""
+      << blob_.size() << "\"/>\n";
     const std::uint64_t n = v.size() * sizeof(T);
     blob_.append(reinterpret_cast<const char*>(&n), sizeof n);
     blob_.append(reinterpret_cast<const char*>(v.data()), n);
@@ -36,7 +38,8 @@ private:
 std::vector<double> flat(const std::vector<Vec3>& v) {
   std::vector<double> out;
   out.reserve(3 * v.size());
-  for (const auto& a : v) out.insert(out.end(), {a.x, a.y, a.z});
+  for (const auto& a : v)
+    out.insert(out.end(), {a.x, a.y, a.z});
   return out;
 }
 
@@ -92,9 +95,12 @@ void write_particles_vtu(const std::string& path, const Simulation& sim) {
   x << a.array("Int32", "coordination", 1, coord);
   x << "</PointData>\n<Points>\n" << a.array("Float64", "Points", 3, flat(P.pos)) << "</Points>\n";
   std::vector<std::int64_t> conn(n), offs(n);
-  for (std::size_t i = 0; i < n; ++i) conn[i] = std::int64_t(i), offs[i] = std::int64_t(i + 1);
-  x << "<Cells>\n" << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
-    << a.array("UInt8", "types", 1, std::vector<std::uint8_t>(n, 1 /* VTK_VERTEX */)) << "</Cells>\n";
+  for (std::size_t i = 0; i < n; ++i)
+    conn[i] = std::int64_t(i), offs[i] = std::int64_t(i + 1);
+  x << "<Cells>\n"
+    << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
+    << a.array("UInt8", "types", 1, std::vector<std::uint8_t>(n, 1 /* VTK_VERTEX */))
+    << "</Cells>\n";
   x << "</Piece>\n</UnstructuredGrid>\n";
   write_file(path, x.str(), "</VTKFile>\n", a);
 }
@@ -130,12 +136,14 @@ void write_contacts_vtp(const std::string& path, const Simulation& sim) {
   std::ostringstream x;
   x << header("PolyData") << "<PolyData>\n<FieldData>\n"
     << a.array("Float64", "TIME", 1, std::vector<double>{sim.time()}) << "</FieldData>\n";
-  x << "<Piece NumberOfPoints=\"" << P.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << offs.size()
-    << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
-  x << "<CellData>\n" << a.array("Float64", "normal_force", 1, fn) << a.array("Float64", "shear_force", 1, fs)
+  x << "<Piece NumberOfPoints=\"" << P.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\""
+    << offs.size() << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  x << "<CellData>\n"
+    << a.array("Float64", "normal_force", 1, fn) << a.array("Float64", "shear_force", 1, fs)
     << a.array("UInt8", "bonded", 1, bonded) << "</CellData>\n";
   x << "<Points>\n" << a.array("Float64", "Points", 3, flat(P.pos)) << "</Points>\n";
-  x << "<Lines>\n" << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
+  x << "<Lines>\n"
+    << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
     << "</Lines>\n</Piece>\n</PolyData>\n";
   write_file(path, x.str(), "</VTKFile>\n", a);
 }

@@ -36,7 +36,8 @@ void build_pairs(const std::vector<Vec3>& pos, const std::vector<double>& radius
   if (dim == 2) nc[2] = 1;
   // Guard against enormous grids (a few far-away particles): cap the cell count near N.
   while (double(nc[0]) * nc[1] * nc[2] > 8.0 * n + 64) {
-    for (int a = 0; a < 3; ++a) nc[a] = std::max(1L, (nc[a] + 1) / 2);
+    for (int a = 0; a < 3; ++a)
+      nc[a] = std::max(1L, (nc[a] + 1) / 2);
   }
   const double inv[3] = {nc[0] / std::max(hi[0] - lo[0], 1e-300) * (1 - 1e-12),
                          nc[1] / std::max(hi[1] - lo[1], 1e-300) * (1 - 1e-12),
@@ -55,10 +56,12 @@ void build_pairs(const std::vector<Vec3>& pos, const std::vector<double>& radius
     pcell[k] = std::uint32_t(c[0] + nc[0] * (c[1] + nc[1] * c[2]));
     ++cell_start[pcell[k] + 1];
   }
-  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  for (std::size_t c = 0; c < ncell; ++c)
+    cell_start[c + 1] += cell_start[c];
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) cell_items[fill[pcell[k]]++] = std::uint32_t(k);
+    for (std::size_t k = 0; k < n; ++k)
+      cell_items[fill[pcell[k]]++] = std::uint32_t(k);
   }
 
   // Visits the partners j > i of particle i within reach; cells nearer than the far ones.
@@ -89,7 +92,8 @@ void build_pairs(const std::vector<Vec3>& pos, const std::vector<double>& radius
     visit(i, [&](std::uint32_t) { ++c; });
     count[i] = c;
   }
-  for (std::size_t i = 0; i < n; ++i) out.first[i + 1] = out.first[i] + count[i];
+  for (std::size_t i = 0; i < n; ++i)
+    out.first[i + 1] = out.first[i] + count[i];
   out.i.resize(out.first[n]);
   out.j.resize(out.first[n]);
 #pragma omp parallel for schedule(dynamic, 256) if (n > 2048)

@@ -23,8 +23,8 @@ Scene two_spheres(Vec3 v_right) {
   g.name = "matrix";
   g.kn = 1e6;
   g.ks = 5e5;
-  g.phi_nt = 10;  // N
-  g.phi_s = 20;   // N
+  g.phi_nt = 10; // N
+  g.phi_s = 20;  // N
   g.tan_phi_r = 0.5;
   s.bond_groups.push_back(g);
   return s;

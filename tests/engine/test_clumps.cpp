@@ -37,8 +37,8 @@ TEST(Clumps, FreeRotationConservesAngularMomentumAndEnergy) {
   s.options.gravity = {};
   // Three distinct principal moments, spun about an axis near the intermediate one (the tennis
   // racket case: the hardest for an integrator).
-  add_clump(s, {{{-0.02, 0, 0}, 0.01}, {{0.02, 0, 0}, 0.01}}, 0.05, {1e-6, 3e-6, 4e-6}, {}, Quat{}, 0, {},
-            {0.1, 5.0, 0.1});
+  add_clump(s, {{{-0.02, 0, 0}, 0.01}, {{0.02, 0, 0}, 0.01}}, 0.05, {1e-6, 3e-6, 4e-6}, {}, Quat{},
+            0, {}, {0.1, 5.0, 0.1});
   s.options.time_step = 1e-4;
   Simulation sim(std::move(s));
   sim.step();
@@ -62,8 +62,10 @@ TEST(Clumps, OneSphereClumpBouncesLikeASphere) {
   auto rebound = [&](bool as_clump) {
     Scene s = base();
     s.walls.push_back(floor_wall(beta));
-    if (as_clump) add_clump(s, {{{}, r}}, m, {I, I, I}, {0, 0, 0.0105}, Quat{}, 0, {0, 0, -1});
-    else s.particles.add({0, 0, 0.0105}, r, rho, 0, 3, {0, 0, -1});
+    if (as_clump)
+      add_clump(s, {{{}, r}}, m, {I, I, I}, {0, 0, 0.0105}, Quat{}, 0, {0, 0, -1});
+    else
+      s.particles.add({0, 0, 0.0105}, r, rho, 0, 3, {0, 0, -1});
     s.options.time_step = 5e-6;
     s.options.gravity = {};
     Simulation sim(std::move(s));
@@ -82,8 +84,8 @@ TEST(Clumps, TiltedRodStartsSpinningAtImpactAndLedgerCloses) {
   const double m = 0.03;
   // A rod of three spheres along its body x axis, tilted 30 degrees about y, falling.
   const Quat q = quat_from_rotation_vector({0, M_PI / 6, 0});
-  add_clump(s, {{{-0.03, 0, 0}, 0.01}, {{0, 0, 0}, 0.01}, {{0.03, 0, 0}, 0.01}}, m, {1e-6, 1e-5, 1e-5},
-            {0, 0, 0.05}, q, 0, {0, 0, -1});
+  add_clump(s, {{{-0.03, 0, 0}, 0.01}, {{0, 0, 0}, 0.01}, {{0.03, 0, 0}, 0.01}}, m,
+            {1e-6, 1e-5, 1e-5}, {0, 0, 0.05}, q, 0, {0, 0, -1});
   s.options.time_step = 2e-6;
   Simulation sim(std::move(s));
   sim.step();

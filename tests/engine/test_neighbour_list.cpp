@@ -39,8 +39,12 @@ void check_against_brute_force(int dim, std::size_t n, double spread) {
 }
 } // namespace
 
-TEST(NeighbourList, MatchesBruteForce3D) { check_against_brute_force(3, 3000, 1.0); }
-TEST(NeighbourList, MatchesBruteForce2D) { check_against_brute_force(2, 3000, 2.0); }
+TEST(NeighbourList, MatchesBruteForce3D) {
+  check_against_brute_force(3, 3000, 1.0);
+}
+TEST(NeighbourList, MatchesBruteForce2D) {
+  check_against_brute_force(2, 3000, 2.0);
+}
 TEST(NeighbourList, HandlesAFewFarAwayParticles) {
   std::vector<Vec3> pos{{0, 0, 0}, {0.015, 0, 0}, {1e3, 0, 0}, {1e3 + 0.01, 0, 0}};
   std::vector<double> rad(4, 0.01);

@@ -72,7 +72,8 @@ TEST(Scenario, UnknownMaterialAndWall) {
   std::string t = kGood;
   t.replace(t.find("material = \"rock\""), 17, "material = \"granite\"");
   expect_error(t, "case.toml", "unknown material 'granite'");
-  std::string u = std::string(kGood) + "[[probe]]\ntype = \"rolling\"\nparticle = 0\nwall = \"floor\"\n";
+  std::string u =
+      std::string(kGood) + "[[probe]]\ntype = \"rolling\"\nparticle = 0\nwall = \"floor\"\n";
   expect_error(u, "case.toml", "unknown wall 'floor'");
 }
 

@@ -39,8 +39,8 @@ Scene dense_scene(std::size_t n) {
   for (long z = 0; z < side; ++z)
     for (long y = 0; y < side; ++y)
       for (long x = 0; x < side && s.particles.size() < n; ++x)
-        s.particles.add({x * 0.0199, y * 0.0199, z * 0.0199}, 0.01 * (0.98 + 0.02 * U(rng)), 2650, 0, 3,
-                        {0.01 * (U(rng) - 0.5), 0.01 * (U(rng) - 0.5), 0});
+        s.particles.add({x * 0.0199, y * 0.0199, z * 0.0199}, 0.01 * (0.98 + 0.02 * U(rng)), 2650,
+                        0, 3, {0.01 * (U(rng) - 0.5), 0.01 * (U(rng) - 0.5), 0});
   Wall floor;
   floor.name = "floor";
   floor.point = {0, 0, -0.0101};

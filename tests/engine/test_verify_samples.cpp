@@ -80,7 +80,8 @@ TEST(Verify, SettledBoxFloorCarriesTheWeight) {
   const auto s = run_sample("settle_box");
   const auto& r = s["results"]["settle"];
   EXPECT_TRUE(r["settled"].get<bool>()) << r.dump();
-  EXPECT_LT(r["kinetic_energy_per_particle"].get<double>(), r["kinetic_energy_threshold"].get<double>());
+  EXPECT_LT(r["kinetic_energy_per_particle"].get<double>(),
+            r["kinetic_energy_threshold"].get<double>());
   EXPECT_LT(std::abs(r["relative_error"]["floor_load"].get<double>()), 0.005) << r.dump();
   EXPECT_EQ(s["particles"].get<int>(), 5000);
 }
@@ -111,8 +112,9 @@ TEST(Cli, BadScenarioExitsNonZeroBeforeAnyOutput) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "bad.toml") << "[simulation]\nduration = 1\nbogus = 2\n";
-  const std::string cmd = std::string(ROCKLAB_BIN) + " run " + (dir / "bad.toml").string() + " --out " +
-                          (dir / "out").string() + " -q 2>" + (dir / "err.txt").string();
+  const std::string cmd = std::string(ROCKLAB_BIN) + " run " + (dir / "bad.toml").string() +
+                          " --out " + (dir / "out").string() + " -q 2>" +
+                          (dir / "err.txt").string();
   EXPECT_NE(std::system(cmd.c_str()), 0);
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
   std::ifstream e(dir / "err.txt");

@@ -47,7 +47,7 @@ TEST(Wall, CylinderHoldsParticlesInside) {
   double ov;
   ASSERT_TRUE(wall_contact(w, {0.095, 0, 0}, 0.01, n, ov));
   EXPECT_NEAR(ov, 0.005, 1e-12);
-  EXPECT_NEAR(n.x, -1.0, 1e-12); // inward
+  EXPECT_NEAR(n.x, -1.0, 1e-12);                               // inward
   EXPECT_FALSE(wall_contact(w, {0.095, 0, 0.3}, 0.01, n, ov)); // beyond the end
   EXPECT_NEAR(w.stress_area(), 2 * M_PI * 0.1 * 0.4, 1e-12);
 }
