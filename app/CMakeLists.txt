@@ -24,14 +24,19 @@ target_compile_definitions(rocklab PRIVATE ROCKLAB_VERSION="${PROJECT_VERSION}"
 
 # Each optional layer brings its own subcommands (one file each).
 if(ROCKLAB_HAVE_GEOMETRY)
-  target_sources(rocklab PRIVATE cli/cmd_geometry.cpp cli/cmd_rockfall.cpp)
+  target_sources(rocklab PRIVATE cli/cmd_geometry.cpp)
   target_link_libraries(rocklab PRIVATE rocklab_geometry)
-  # The rockfall lab's scenarios read meshes and blocks through geometry/.
-  add_library(rocklab_rockfall_scenario STATIC scenario/rockfall_scenario.cpp)
-  target_include_directories(rocklab_rockfall_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
-  target_link_libraries(rocklab_rockfall_scenario PUBLIC rocklab_scenario rocklab_geometry)
-  target_link_libraries(rocklab PRIVATE rocklab_rockfall_scenario)
   target_compile_definitions(rocklab PRIVATE ROCKLAB_HAVE_GEOMETRY=1)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_rockfall.cpp AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/rockfall_scenario.cpp
+     AND EXISTS ${PROJECT_SOURCE_DIR}/engine/lab/rockfall.cpp)
+    # The rockfall lab's scenarios read meshes and blocks through geometry/.
+    target_sources(rocklab PRIVATE cli/cmd_rockfall.cpp)
+    add_library(rocklab_rockfall_scenario STATIC scenario/rockfall_scenario.cpp)
+    target_include_directories(rocklab_rockfall_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+    target_link_libraries(rocklab_rockfall_scenario PUBLIC rocklab_scenario rocklab_geometry)
+    target_link_libraries(rocklab PRIVATE rocklab_rockfall_scenario)
+    target_compile_definitions(rocklab PRIVATE ROCKLAB_HAVE_ROCKFALL=1)
+  endif()
 endif()
 if(ROCKLAB_HAVE_RENDER)
   target_sources(rocklab PRIVATE cli/cmd_render.cpp)

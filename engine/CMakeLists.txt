@@ -17,5 +17,11 @@ add_library(rocklab_engine STATIC
   lab/specimen.cpp
   lab/triaxial.cpp
 )
+# The rockfall lab (added while it is being written: only when its files are there).
+foreach(src lab/rockfall.cpp lab/rockfall_probe.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+    target_sources(rocklab_engine PRIVATE ${src})
+  endif()
+endforeach()
 target_include_directories(rocklab_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab_engine PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

@@ -18,6 +18,9 @@ void register_triaxial(CLI::App& app); // rocklab triaxial <scenario.toml> --out
 #ifdef ROCKLAB_HAVE_GEOMETRY
 void register_geometry(CLI::App& app);  // rocklab reconstruct ..., rocklab blocks ...
 #endif
+#ifdef ROCKLAB_HAVE_ROCKFALL
+void register_rockfall(CLI::App& app);  // rocklab rockfall <scenario.toml> --out DIR [--table DIR]
+#endif
 #ifdef ROCKLAB_HAVE_RENDER
 void register_render(CLI::App& app);  // rocklab render <run-dir> ...
 #endif

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   rl::cli::register_triaxial(app);
 #ifdef ROCKLAB_HAVE_GEOMETRY
   rl::cli::register_geometry(app);
+#endif
+#ifdef ROCKLAB_HAVE_ROCKFALL
   rl::cli::register_rockfall(app);
 #endif
 #ifdef ROCKLAB_HAVE_RENDER
