@@ -1,5 +1,5 @@
 # The cohesive rock lab (ch. I): bond models, calibration, specimens, triaxial tests.
-# Tests named Extended* take minutes and carry the `extended` label (ctest -LE extended skips).
+# test_lab_extended (below) takes minutes and carries the `extended` label (ctest -LE extended skips it).
 add_executable(test_lab
   test_bond_models.cpp
   test_specimen.cpp
@@ -9,3 +9,8 @@ add_executable(test_lab
 target_link_libraries(test_lab PRIVATE rocklab_engine rocklab_scenario GTest::gtest_main)
 target_compile_definitions(test_lab PRIVATE ROCKLAB_SAMPLES="${PROJECT_SOURCE_DIR}/samples")
 gtest_discover_tests(test_lab PROPERTIES LABELS lab DISCOVERY_TIMEOUT 60)
+
+# Minutes-long studies on a larger specimen: `ctest -L extended` (the default run leaves them out).
+add_executable(test_lab_extended test_lab_extended.cpp)
+target_link_libraries(test_lab_extended PRIVATE rocklab_engine rocklab_scenario GTest::gtest_main)
+gtest_discover_tests(test_lab_extended PROPERTIES LABELS extended DISCOVERY_TIMEOUT 60)
