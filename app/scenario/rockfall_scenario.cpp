@@ -1,0 +1,453 @@
+#include "scenario/rockfall_scenario.hpp"
+
+#include "contact/registry.hpp"
+#include "geometry/reconstruct.hpp"
+#include "geometry/sh/random.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace rl {
+
+namespace {
+
+// One TOML table, every key checked (the same rules and messages as scenario.cpp's reader).
+class Table {
+public:
+  Table(const toml::table& t, std::string where, const std::string& file)
+      : t_(t), where_(std::move(where)), file_(file) {}
+
+  void finish() const {
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (asked_.count(key)) continue;
+      std::string known;
+      for (const auto& u : asked_)
+        known += (known.empty() ? "" : ", ") + u;
+      fail(v, "unknown key '" + key + "' in " + where_ + " (expected one of: " + known + ")");
+    }
+  }
+  bool has(const std::string& k) {
+    asked_.insert(k);
+    return t_.contains(k);
+  }
+  double number(const std::string& k, double def) {
+    const toml::node* n = get(k);
+    if (!n) return def;
+    if (!n->is_number()) fail(*n, "'" + k + "' in " + where_ + " must be a number");
+    return n->value<double>().value();
+  }
+  double positive(const std::string& k, double def) {
+    const double v = number(k, def);
+    if (t_.contains(k) && !(v > 0)) fail(*t_.get(k), "'" + k + "' in " + where_ + " must be > 0");
+    return v;
+  }
+  double non_negative(const std::string& k, double def) {
+    const double v = number(k, def);
+    if (t_.contains(k) && !(v >= 0)) fail(*t_.get(k), "'" + k + "' in " + where_ + " must be >= 0");
+    return v;
+  }
+  double fraction(const std::string& k, double def) {
+    const double v = number(k, def);
+    if (t_.contains(k) && !(v > 0 && v < 1))
+      fail(*t_.get(k), "'" + k + "' in " + where_ + " must be in (0, 1)");
+    return v;
+  }
+  long integer(const std::string& k, long def, long min) {
+    const toml::node* n = get(k);
+    if (!n) return def;
+    if (!n->is_integer()) fail(*n, "'" + k + "' in " + where_ + " must be an integer");
+    const long v = long(n->value<int64_t>().value());
+    if (v < min) fail(*n, "'" + k + "' in " + where_ + " must be >= " + std::to_string(min));
+    return v;
+  }
+  std::string choice(const std::string& k, const std::string& def,
+                     const std::vector<std::string>& allowed) {
+    const toml::node* n = get(k);
+    if (!n) return def;
+    if (!n->is_string()) fail(*n, "'" + k + "' in " + where_ + " must be a string");
+    const std::string v = n->value<std::string>().value();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      std::string a;
+      for (const auto& s : allowed)
+        a += (a.empty() ? "" : ", ") + s;
+      fail(*n, "'" + k + "' in " + where_ + " must be one of: " + a + " (got '" + v + "')");
+    }
+    return v;
+  }
+  std::vector<double> numbers(const std::string& k) {
+    const toml::node* n = get(k);
+    if (!n) return {};
+    const toml::array* a = n->as_array();
+    if (!a || a->empty() ||
+        !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+      fail(*n, "'" + k + "' in " + where_ + " must be a non-empty array of numbers");
+    std::vector<double> out;
+    for (const auto& e : *a)
+      out.push_back(e.value<double>().value());
+    return out;
+  }
+  const toml::node* node(const std::string& k) { return t_.get(k); }
+  [[noreturn]] void fail(const toml::node& n, const std::string& msg) const {
+    throw ScenarioError(file_ + ":" + std::to_string(n.source().begin.line) + ": " + msg);
+  }
+  [[noreturn]] void fail_here(const std::string& msg) const { fail(t_, msg); }
+
+private:
+  const toml::node* get(const std::string& k) {
+    asked_.insert(k);
+    return t_.get(k);
+  }
+  const toml::table& t_;
+  std::string where_;
+  const std::string& file_;
+  std::set<std::string> asked_;
+};
+
+const toml::table& sub(const toml::table& root, const std::string& k, const std::string& file,
+                       bool required) {
+  static const toml::table empty;
+  const toml::node* n = root.get(k);
+  if (!n) {
+    if (required) throw ScenarioError(file + ":1: the file needs a [" + k + "] table");
+    return empty;
+  }
+  if (!n->is_table())
+    throw ScenarioError(file + ":" + std::to_string(n->source().begin.line) + ": '" + k +
+                        "' must be a table, written [" + k + "]");
+  return *n->as_table();
+}
+
+void read_block(Table& t, RockfallScenario& s, const std::filesystem::path& base) {
+  RockfallBlockRequest& b = s.block;
+  const bool has_mesh = t.has("mesh"), has_dir = t.has("dir");
+  if (has_mesh == has_dir)
+    t.fail_here("[block] needs exactly one of 'mesh' (a scan to reconstruct) or 'dir' (a block "
+                "directory)");
+  b.source = has_mesh ? BlockSource::Mesh : BlockSource::Directory;
+  const std::string p = t.choice(has_mesh ? "mesh" : "dir", "", {});
+  b.path = (base / p).lexically_normal().string();
+  const toml::node* pn = t.node(has_mesh ? "mesh" : "dir");
+  if (has_mesh && !std::filesystem::is_regular_file(b.path))
+    t.fail(*pn, "mesh file not found: " + b.path);
+  if (has_dir && !std::filesystem::is_regular_file(std::filesystem::path(b.path) / "block.json"))
+    t.fail(*pn, "not a block directory (no block.json): " + b.path);
+  b.model = t.choice("model", "clump", {"clump", "bonded", "sphere"});
+  b.degree = int(t.integer("degree", b.degree, 0));
+  if (b.degree > 30) t.fail(*t.node("degree"), "'degree' in [block] must be <= 30");
+  b.scale = t.positive("scale", b.scale);
+  b.target_length = t.non_negative("equivalent_length", 0);
+  b.random = t.choice("shape", "scanned", {"scanned", "random"}) == "random";
+  b.random_keep_degree = int(t.integer("random_keep_degree", 0, 0));
+  b.max_spheres = int(t.integer("max_spheres", b.max_spheres, 1));
+  b.d_min = t.positive("d_min", b.d_min);
+  b.d_max = t.positive("d_max", b.d_max);
+  if (b.d_max < b.d_min) t.fail(*t.node("d_max"), "'d_max' in [block] must be >= d_min");
+  if (has_dir && b.random) t.fail_here("[block]: shape = \"random\" needs a mesh");
+  s.random_orientation = t.choice("orientation", "principal", {"principal", "random"}) == "random";
+  t.finish();
+}
+
+void read_material(Table& t, RockfallSpec& r) {
+  r.density = t.positive("density", 2390);
+  r.rock.kn = t.positive("kn", 6.0e8);
+  r.rock.ks = t.non_negative("ks", 2.4e8);
+  r.rock.friction = t.non_negative("friction", 0.6);
+  r.rock.damping_normal = t.non_negative("damping_normal", 0);
+  r.rock.damping_shear = t.non_negative("damping_shear", 0);
+  t.finish();
+}
+
+void read_bond(Table& t, RockfallSpec& r) {
+  BondParams& b = r.bond;
+  b.kn = t.positive("kn", r.rock.kn);
+  b.ks = t.non_negative("ks", r.rock.ks);
+  b.kn_bar = t.positive("kn_bar", 3.0e11);
+  b.ks_bar = t.non_negative("ks_bar", 1.2e11);
+  b.sigma_bar = t.positive("sigma_bar", 1.0e5);
+  b.tau_bar = t.positive("tau_bar", 0.5e5);
+  b.radius_multiplier = t.positive("radius_multiplier", 1.0);
+  b.beta_n = t.non_negative("damping_normal", 0);
+  b.beta_s = t.non_negative("damping_shear", 0);
+  t.finish();
+}
+
+void read_bedrock(Table& t, RockfallSpec& r) {
+  const std::string type = t.choice("type", "smooth", {"smooth", "clastic"});
+  r.bedrock = table3_bedrock(type);
+  r.bedrock.kn = t.positive("kn", r.bedrock.kn);
+  r.bedrock.ks = t.non_negative("ks", r.bedrock.ks);
+  r.bedrock.mu = t.non_negative("friction", r.bedrock.mu);
+  r.bedrock.beta_n = t.non_negative("alpha_n", r.bedrock.beta_n);
+  r.bedrock.beta_s = t.non_negative("alpha_s", r.bedrock.beta_s);
+  if (r.bedrock.beta_n >= 1)
+    t.fail(*t.node("alpha_n"), "'alpha_n' (ratio of critical) must be < 1");
+  if (r.bedrock.beta_s >= 1)
+    t.fail(*t.node("alpha_s"), "'alpha_s' (ratio of critical) must be < 1");
+  t.finish();
+}
+
+void read_drop(Table& t, RockfallSpec& r) {
+  r.drop_height = t.non_negative("height", 1.6);
+  r.incident_angle = t.number("incident_angle", 90);
+  if (!(r.incident_angle > 0 && r.incident_angle <= 90))
+    t.fail(*t.node("incident_angle"),
+           "'incident_angle' in [drop] must be in (0, 90] degrees from the bed surface");
+  r.incident_speed = t.non_negative("incident_speed", 0);
+  if (r.incident_speed > 0 && r.incident_speed * r.incident_speed < 2 * r.gravity * r.drop_height)
+    t.fail(*t.node("incident_speed"), "'incident_speed' in [drop] is below the free-fall speed "
+                                      "from 'height' (sqrt(2 g h))");
+  const std::vector<double> w = t.numbers("spin");
+  if (!w.empty()) {
+    if (w.size() != 3) t.fail(*t.node("spin"), "'spin' in [drop] must be [wx, wy, wz] in rad/s");
+    r.spin = {w[0], w[1], w[2]};
+  }
+  r.duration = t.positive("duration", 2.0);
+  r.max_impacts = int(t.integer("max_impacts", 0, 0));
+  r.region_lengths = t.positive("region_lengths", 10);
+  r.safety_factor = t.fraction("safety_factor", 0.3);
+  r.threads = int(t.integer("threads", 0, 0));
+  t.finish();
+}
+
+void read_field(Table& t, RockfallField& f) {
+  f.test = t.choice("test", "", {});
+  f.e_normal = t.non_negative("e_normal", -1);
+  f.e_tangential = t.non_negative("e_tangential", -1);
+  f.incident_speed = t.non_negative("incident_speed", 0);
+  f.incident_angle = t.non_negative("incident_angle", 0);
+  f.rebound_speed = t.non_negative("rebound_speed", 0);
+  f.rebound_angle = t.non_negative("rebound_angle", 0);
+  f.equivalent_length = t.non_negative("equivalent_length", 0);
+  t.finish();
+}
+
+void read_output(Table& t, RockfallScenario& s) {
+  s.history_interval = t.non_negative("history_interval", 0);
+  s.snapshot_interval = t.non_negative("snapshot_interval", 0);
+  t.finish();
+}
+
+} // namespace
+
+ContactParams table3_bedrock(const std::string& type) {
+  ContactParams p;
+  // Thesis Table 3: k_n^w, k_s^w; damping alpha_n, alpha_s calibrated on A06 (§4.3); the
+  // friction phi = 0.6 of the block's particles.
+  if (type == "clastic") {
+    p.kn = 3.6e7, p.ks = 2.2e7;
+  } else {
+    p.kn = 4.6e8, p.ks = 1.0e8;
+  }
+  p.mu = 0.6;
+  p.beta_n = 0.09, p.beta_s = 0.14;
+  p.model = std::uint8_t(std::max(0, contact_model_index("linear")));
+  return p;
+}
+
+RockfallScenario parse_rockfall_scenario(const std::string& text, const std::string& name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(name + ":" + std::to_string(e.source().begin.line) + ": " +
+                        std::string(e.description()));
+  }
+  RockfallScenario s;
+  s.path = name;
+  const std::filesystem::path base = std::filesystem::path(name).parent_path();
+  Table top(root, "the top level", name);
+  s.title = top.choice("title", "", {});
+  s.seed = std::uint64_t(top.integer("seed", 1, 0));
+  for (const char* k : {"block", "material", "bond", "bedrock", "drop", "field", "output"})
+    (void)top.has(k);
+  top.finish();
+  {
+    Table t(sub(root, "block", name, true), "[block]", name);
+    read_block(t, s, base);
+  }
+  {
+    Table t(sub(root, "material", name, false), "[material]", name);
+    read_material(t, s.spec);
+  }
+  {
+    Table t(sub(root, "bond", name, false), "[bond]", name);
+    read_bond(t, s.spec);
+  }
+  {
+    Table t(sub(root, "bedrock", name, false), "[bedrock]", name);
+    read_bedrock(t, s.spec);
+  }
+  {
+    Table t(sub(root, "drop", name, false), "[drop]", name);
+    read_drop(t, s.spec);
+  }
+  {
+    Table t(sub(root, "field", name, false), "[field]", name);
+    read_field(t, s.field);
+  }
+  {
+    Table t(sub(root, "output", name, false), "[output]", name);
+    read_output(t, s);
+  }
+  return s;
+}
+
+RockfallScenario load_rockfall_scenario(const std::string& path) {
+  std::ifstream is(path);
+  if (!is) throw ScenarioError(path + ": cannot open the scenario file");
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return parse_rockfall_scenario(ss.str(), path);
+}
+
+namespace {
+
+Vec3 to_vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+// Block directory: block.json (volume, principal moments per unit density) and the spheres.
+RockfallBlock read_block_dir(const RockfallBlockRequest& r) {
+  namespace fs = std::filesystem;
+  const fs::path dir(r.path);
+  const std::string bj = (dir / "block.json").string();
+  nlohmann::json j;
+  try {
+    std::ifstream(bj) >> j;
+  } catch (const std::exception& e) {
+    throw ScenarioError(bj + ": not valid JSON (" + e.what() + ")");
+  }
+  RockfallBlock b;
+  b.volume = j.value("volume", 0.0);
+  if (!(b.volume > 0)) throw ScenarioError(bj + ": 'volume' must be > 0");
+  const auto pm = j.value("principal_moments_per_unit_density", std::vector<double>{});
+  if (pm.size() != 3) throw ScenarioError(bj + ": needs principal_moments_per_unit_density [3]");
+  b.inertia_per_density = {pm[0], pm[1], pm[2]};
+  const std::string csv =
+      (dir / (r.model == "bonded" ? j.value("packed_spheres", std::string("packed_spheres.csv"))
+                                  : j.value("clump_spheres", std::string("clump_spheres.csv"))))
+          .string();
+  std::ifstream is(csv);
+  if (!is) throw ScenarioError(csv + ": cannot open the sphere file");
+  std::string line;
+  int ln = 0;
+  while (std::getline(is, line)) {
+    ++ln;
+    if (ln == 1 && line.rfind("x,", 0) == 0) continue;
+    if (line.empty()) continue;
+    double x, y, z, rad;
+    char c1, c2, c3;
+    std::istringstream ls(line);
+    if (!(ls >> x >> c1 >> y >> c2 >> z >> c3 >> rad) || !(rad > 0))
+      throw ScenarioError(csv + ":" + std::to_string(ln) +
+                          ": expected x,y,z,radius with radius > 0");
+    b.spheres.push_back({{x, y, z}, rad});
+  }
+  if (b.spheres.empty()) throw ScenarioError(csv + ": no spheres");
+  b.source = r.path;
+  return b;
+}
+
+} // namespace
+
+nlohmann::json build_block(RockfallScenario& s) {
+  const RockfallBlockRequest& r = s.block;
+  nlohmann::json rep;
+  const auto t0 = std::chrono::steady_clock::now();
+  RockfallBlock b;
+  if (r.source == BlockSource::Directory) {
+    b = read_block_dir(r);
+  } else {
+    geom::ReconstructOptions ro;
+    ro.degree = r.degree;
+    ro.scale = r.scale;
+    ro.compare = false;
+    const geom::Reconstruction rec = geom::reconstruct(r.path, ro);
+    geom::ShModel m = rec.model;
+    rep["reconstruction"] = {{"degree", m.degree},
+                             {"kind", m.kind == geom::ShKind::Radial ? "radial" : "cartesian"},
+                             {"dV", rec.quality.dV},
+                             {"rms_rel", rec.quality.rms_rel}};
+    if (r.random) {
+      if (m.kind != geom::ShKind::Radial)
+        throw ScenarioError(s.path + ": shape = \"random\" needs a star-shaped (radial) fit of " +
+                            r.path);
+      geom::RandomBlockOptions o;
+      o.keep_up_to_degree = r.random_keep_degree;
+      m = geom::random_block(m, s.seed, o);
+    }
+    if (r.target_length > 0) {
+      const double v = geom::sh_mass_properties(m).volume;
+      m.a *= r.target_length / std::cbrt(v);
+    }
+    const geom::MassProperties mp = geom::sh_mass_properties(m);
+    const geom::Placement P = geom::standard_placement(mp);
+    b.volume = mp.volume;
+    b.inertia_per_density = to_vec(mp.principal_moments);
+    b.source = r.path;
+    if (r.model != "sphere") {
+      const geom::Body body(m, 4);
+      std::vector<geom::Sphere> sph;
+      if (r.model == "clump") {
+        geom::ClumpOptions co;
+        co.max_spheres = r.max_spheres;
+        sph = geom::compact_clump(body, co);
+      } else {
+        geom::PackedOptions po;
+        po.d_min = r.d_min, po.d_max = r.d_max, po.seed = s.seed;
+        sph = geom::packed_fill(body, po);
+      }
+      for (const auto& x : sph)
+        b.spheres.push_back({to_vec(P.apply(x.c)), x.r});
+    } else {
+      b.spheres = {{Vec3{}, std::cbrt(3 * b.volume / (4 * M_PI))}};
+    }
+  }
+  b.kind = r.model == "clump"    ? RockfallBlockKind::Clump
+           : r.model == "sphere" ? RockfallBlockKind::Sphere
+                                 : RockfallBlockKind::Bonded;
+  if (b.kind == RockfallBlockKind::Sphere) b = equivalent_sphere(b);
+  s.spec.block = b;
+  if (s.random_orientation) {
+    std::mt19937_64 g(s.seed);
+    std::normal_distribution<double> n(0, 1);
+    s.spec.orientation = normalized(Quat{n(g), n(g), n(g), n(g)});
+  }
+  rep["spheres"] = b.spheres.size();
+  rep["volume"] = b.volume;
+  rep["equivalent_length"] = b.equivalent_length();
+  rep["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+nlohmann::json run_rockfall_scenario(RockfallScenario& s, const RockfallOutput& out) {
+  const nlohmann::json rep = build_block(s);
+  RockfallOutcome o = run_rockfall(s.spec, out);
+  nlohmann::json j = o.summary;
+  j["scenario"] = {{"path", s.path}, {"title", s.title}, {"seed", s.seed}};
+  j["block_build"] = rep;
+  const auto& first = j["results"]["rockfall"]["impacts"];
+  nlohmann::json cmp;
+  if (!s.field.test.empty()) cmp["test"] = s.field.test;
+  if (s.field.e_normal >= 0) cmp["field_e_normal"] = s.field.e_normal;
+  if (s.field.e_tangential >= 0) cmp["field_e_tangential"] = s.field.e_tangential;
+  if (!first.empty() && first[0].value("complete", false)) {
+    cmp["Rn_E"] = first[0]["Rn_E"];
+    cmp["Rt_E"] = first[0]["Rt_E"];
+    cmp["e_normal"] = first[0]["e_normal"];
+    cmp["e_tangential"] = first[0]["e_tangential"];
+  }
+  j["field_comparison"] = cmp;
+  return j;
+}
+
+} // namespace rl

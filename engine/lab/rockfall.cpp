@@ -1,0 +1,325 @@
+#include "lab/rockfall.hpp"
+
+#include "bond/bond_registry.hpp"
+#include "contact/registry.hpp"
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+#include "lab/rockfall_probe.hpp"
+#include "lab/run.hpp"
+#include "record/history.hpp"
+#include "record/vtu_writer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+namespace rl {
+
+double RockfallBlock::equivalent_length() const {
+  return std::cbrt(volume);
+}
+
+RockfallBlock equivalent_sphere(const RockfallBlock& b) {
+  RockfallBlock s;
+  s.kind = RockfallBlockKind::Sphere;
+  s.volume = b.volume;
+  const double r = std::cbrt(3 * b.volume / (4 * M_PI));
+  s.spheres = {{Vec3{}, r}};
+  const double i = 0.4 * b.volume * r * r; // 2/5 m r^2 per unit density
+  s.inertia_per_density = {i, i, i};
+  s.source = b.source + " (equivalent sphere)";
+  return s;
+}
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+void check(const RockfallSpec& s) {
+  const RockfallBlock& b = s.block;
+  if (b.spheres.empty()) throw SceneError("rockfall: the block has no spheres");
+  if (!(b.volume > 0)) throw SceneError("rockfall: the block volume must be > 0");
+  if (b.kind == RockfallBlockKind::Clump &&
+      !(b.inertia_per_density.x > 0 && b.inertia_per_density.y > 0 && b.inertia_per_density.z > 0))
+    throw SceneError("rockfall: a clump block needs positive principal moments of inertia");
+  if (!(s.density > 0)) throw SceneError("rockfall: density must be > 0");
+  if (!(s.incident_angle > 0 && s.incident_angle <= 90))
+    throw SceneError("rockfall: incident angle must be in (0, 90] degrees (90: normal impact)");
+  if (!(s.drop_height >= 0)) throw SceneError("rockfall: drop height must be >= 0");
+  if (!(s.bedrock.kn > 0)) throw SceneError("rockfall: bedrock normal stiffness must be > 0");
+  if (!(s.duration > 0)) throw SceneError("rockfall: duration must be > 0");
+}
+
+// Lowest point of the block along n relative to its centre: min_i (n . r_i - R_i).
+double lowest_along(const RockfallBlock& b, const Quat& q, const Vec3& n) {
+  double lo = 1e300;
+  for (const auto& m : b.spheres)
+    lo = std::min(lo, dot(n, rotate(q, m.offset)) - m.radius);
+  return lo;
+}
+
+// Bounding radius of the block about its centre of mass.
+double bounding_radius(const RockfallBlock& b) {
+  double r = 0;
+  for (const auto& m : b.spheres)
+    r = std::max(r, norm(m.offset) + m.radius);
+  return r;
+}
+
+// The run: fine steps (t_c / contact_steps) near the bed, the engine's critical step in free
+// flight, where the block feels gravity alone. Leapfrog is exact for constant acceleration, and
+// the half-step velocity is moved to the new step's half step (v += g (dt_old - dt_new) / 2) so
+// the switch costs nothing. Writes history.csv and snapshots when out.dir is set.
+std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
+                 const RockfallBlock& b, const RockfallSpec& spec, const Vec3& n,
+                 const RockfallOutput& out, RunOutcome& o) {
+  namespace fs = std::filesystem;
+  const double dt_fine = sim.dt();
+  const double dt_coarse = std::max(dt_fine, 0.9 * sim.critical_dt());
+  const double reach = bounding_radius(b) + 2 * sim.skin();
+  const Vec3 g = sim.scene().options.gravity;
+  std::vector<Probe*> raw;
+  for (auto& p : probes)
+    raw.push_back(p.get());
+  std::optional<HistoryWriter> history;
+  std::optional<PvdWriter> pvd;
+  if (!out.dir.empty()) {
+    history.emplace((fs::path(out.dir) / "history.csv").string(), sim, raw);
+    if (out.snapshot_interval > 0) {
+      fs::create_directories(fs::path(out.dir) / "snapshots");
+      pvd.emplace((fs::path(out.dir) / "particles.pvd").string());
+    }
+  }
+  const double hist_dt = out.history_interval > 0 ? out.history_interval : spec.duration / 2000;
+  double next_hist = 0, next_snap = 0;
+  auto record = [&](bool force) {
+    if (history && (force || sim.time() >= next_hist)) {
+      history->write(sim);
+      next_hist = sim.time() + hist_dt;
+    }
+    if (pvd && (force || sim.time() >= next_snap)) {
+      char name[64];
+      std::snprintf(name, sizeof name, "snapshots/particles_%06zu.vtu", o.snapshots);
+      write_particles_vtu((fs::path(out.dir) / name).string(), sim);
+      pvd->add(sim.time(), name);
+      ++o.snapshots;
+      next_snap = sim.time() + out.snapshot_interval;
+    }
+  };
+  for (auto& p : probes)
+    p->on_start(sim);
+  record(true);
+  std::string status = "completed";
+  try {
+    while (sim.time() < spec.duration - 1e-12) {
+      // Free flight: no bed contact now, and none possible within a coarse step.
+      Vec3 x, v;
+      if (b.kind == RockfallBlockKind::Clump) {
+        x = sim.clumps().pos[0], v = sim.clumps().vel[0];
+      } else {
+        const Particles& P = sim.particles();
+        double m = 0;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          x += P.pos[i] * P.mass[i], v += P.vel[i] * P.mass[i], m += P.mass[i];
+        x = x / m, v = v / m;
+      }
+      const bool flying =
+          sim.walls()[0].contacts == 0 && sim.steps() > 0 &&
+          dot(x, n) - reach > 4 * norm(v) * dt_coarse + 0.5 * norm(g) * dt_coarse * dt_coarse * 16;
+      const double want = flying ? dt_coarse : dt_fine;
+      if (want != sim.dt() && sim.steps() > 0) {
+        const double old = sim.dt();
+        // (A clump's inert member pairs carry ~1e-9 N: the bed is the only force but gravity.)
+        if (sim.walls()[0].contacts == 0 &&
+            (b.kind == RockfallBlockKind::Clump || sim.touching_contacts() == 0)) {
+          const Vec3 dv = g * (0.5 * (old - want));
+          Scene& sc = sim.scene();
+          for (auto& vc : sc.clumps.vel)
+            vc += dv;
+          for (std::size_t i = 0; i < sc.particles.size(); ++i)
+            if (!(sc.particles.flags[i] & kClumpMember)) sc.particles.vel[i] += dv;
+          sim.set_time_step(want);
+        } else if (want < old) {
+          sim.set_time_step(want); // in contact: refine at once (first order, rare)
+        }
+      }
+      sim.step();
+      bool stop = false;
+      for (auto& p : probes) {
+        p->on_step(sim);
+        stop = stop || p->wants_stop();
+      }
+      record(false);
+      if (stop) {
+        status = "stopped_by_probe";
+        break;
+      }
+    }
+  } catch (const std::exception& e) {
+    status = "failed";
+    o.error = e.what();
+  }
+  record(true);
+  o.history_rows = history ? history->rows() : 0;
+  return status;
+}
+
+} // namespace
+
+RockfallSetup rockfall_setup(const RockfallSpec& s) {
+  check(s);
+  RockfallSetup u;
+  // The block falls vertically; the bed is tilted by 90 deg - incident angle about y, so the
+  // fall meets it at the incident angle (thesis Table 1 angles are measured from the surface).
+  const double tilt = (90.0 - s.incident_angle) * kDeg;
+  u.normal = {std::sin(tilt), 0, std::cos(tilt)};
+  const Quat q = normalized(s.orientation);
+  // Vertical fall by d closes the gap along n by d n_z: place the centre so the first contact
+  // comes after a fall of drop_height, above the origin (the impact point).
+  u.fall_distance = s.drop_height;
+  const double z = s.drop_height - lowest_along(s.block, q, u.normal) / u.normal.z;
+  u.start = {0, 0, z};
+  double v0 = 0;
+  if (s.incident_speed > 0) {
+    const double v2 = s.incident_speed * s.incident_speed - 2 * s.gravity * s.drop_height;
+    if (v2 < 0)
+      throw SceneError("rockfall: incident speed " + std::to_string(s.incident_speed) +
+                       " m/s is below the free-fall speed from the drop height");
+    v0 = std::sqrt(v2);
+  }
+  u.velocity = {0, 0, -v0};
+  return u;
+}
+
+RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out) {
+  const RockfallSetup u = rockfall_setup(spec);
+  const RockfallBlock& b = spec.block;
+  const Quat q = normalized(spec.orientation);
+  Scene scene;
+  scene.options.gravity = {0, 0, -spec.gravity};
+  scene.options.safety_factor = spec.safety_factor;
+  scene.options.threads = spec.threads;
+  Material rock = spec.rock;
+  rock.density = spec.density;
+  if (b.kind == RockfallBlockKind::Clump) {
+    // The engine's contact search does not skip pairs of members of one clump, and the members
+    // of a compact clump overlap by design. Their mutual forces are internal (they cancel in
+    // the body's resultant) but would count spring energy, friction and the overlap alarm: the
+    // block material is made inert (the bed is the only thing the block touches) and the
+    // member-member overlap check is off. See docs/ROCKFALL.md, "engine gaps".
+    rock.kn = 1e-9, rock.ks = 0, rock.friction = 0, rock.damping_normal = rock.damping_shear = 0;
+    scene.options.max_overlap_ratio = 1e300;
+  }
+  scene.materials.push_back(rock);
+
+  const double mass = spec.density * b.volume;
+  RockfallBody body;
+  body.mass = mass;
+  body.equivalent_length = b.equivalent_length();
+  switch (b.kind) {
+  case RockfallBlockKind::Clump:
+    body.clump = long(add_clump(scene, b.spheres, mass, b.inertia_per_density * spec.density,
+                                u.start, q, 0, u.velocity, spec.spin));
+    break;
+  case RockfallBlockKind::Sphere: {
+    const double r = std::cbrt(3 * b.volume / (4 * M_PI));
+    scene.particles.add(u.start, r, spec.density, 0, 3, u.velocity, spec.spin);
+    body.particles = {0};
+    break;
+  }
+  case RockfallBlockKind::Bonded: {
+    // The packing leaves pores: the spheres carry the body's whole mass (density scaled).
+    double vs = 0;
+    for (const auto& m : b.spheres)
+      vs += 4.0 / 3.0 * M_PI * m.radius * m.radius * m.radius;
+    const double rho = mass / vs;
+    for (const auto& m : b.spheres) {
+      const Vec3 r = rotate(q, m.offset);
+      body.particles.push_back(std::uint32_t(scene.particles.add(
+          u.start + r, m.radius, rho, 0, 3, u.velocity + cross(spec.spin, r), spec.spin)));
+    }
+    BondParams bp = spec.bond;
+    bp.name = "block";
+    scene.bond_groups.push_back(bp);
+    break;
+  }
+  }
+  Wall bed;
+  bed.name = "bedrock";
+  bed.shape = WallShape::Plane;
+  bed.point = {0, 0, 0};
+  bed.normal = u.normal;
+  bed.contact = spec.bedrock;
+  scene.walls.push_back(bed);
+
+  Simulation sim(std::move(scene));
+  // Resolve a single-member bed contact, t_c = pi sqrt(m / k_n^w), with contact_steps steps
+  // (the restitution error of a leapfrog spring-dashpot falls with dt / t_c), unless the
+  // engine's own critical step is already finer.
+  if (spec.time_step > 0) {
+    sim.set_time_step(spec.time_step);
+  } else if (b.kind != RockfallBlockKind::Bonded && spec.contact_steps > 0) {
+    const double tc = M_PI * std::sqrt(mass / spec.bedrock.kn);
+    if (tc / spec.contact_steps < sim.dt()) sim.set_time_step(tc / spec.contact_steps);
+  }
+  if (b.kind == RockfallBlockKind::Bonded) {
+    const int pb = bond_model_index("parallel_bond");
+    if (pb < 0) throw SceneError("rockfall: the parallel_bond model is not registered");
+    double rmin = 1e300;
+    for (const auto& m : b.spheres)
+      rmin = std::min(rmin, m.radius);
+    sim.bond_contacts(std::min(0.05 * rmin, 0.5 * sim.skin()), std::uint8_t(pb), 0);
+  }
+
+  RockfallProbeOptions po;
+  po.wall = 0;
+  po.normal = u.normal;
+  po.gravity = {0, 0, -spec.gravity};
+  // E_b = 0 at the level of the first contact: the start is a fall of drop_height above it.
+  po.reference_potential = sim.ledger().potential - mass * spec.gravity * u.fall_distance;
+  po.max_impacts = spec.max_impacts;
+  po.region_half = 0.5 * spec.region_lengths * body.equivalent_length;
+  po.rest_speed = spec.rest_speed;
+  std::vector<std::unique_ptr<Probe>> probes;
+  probes.push_back(make_rockfall_probe(body, po));
+
+  const double fine_dt = sim.dt();
+  RockfallOutcome result;
+  RunOutcome o;
+  const auto t0 = std::chrono::steady_clock::now();
+  o.status = loop(sim, probes, b, spec, u.normal, out, o);
+  o.steps = sim.steps();
+  o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.summary = summary(sim, probes, o);
+  const auto& bj = spec.block;
+  result.summary["block"] = {{"kind", bj.kind == RockfallBlockKind::Clump    ? "clump"
+                                      : bj.kind == RockfallBlockKind::Sphere ? "sphere"
+                                                                             : "bonded"},
+                             {"spheres", bj.spheres.size()},
+                             {"volume", bj.volume},
+                             {"mass", mass},
+                             {"equivalent_length", bj.equivalent_length()},
+                             {"source", bj.source},
+                             {"bonds", sim.bonds().size()}};
+  result.summary["time_steps"] = {
+      {"fine", fine_dt}, {"coarse_free_flight", std::max(fine_dt, 0.9 * sim.critical_dt())}};
+  result.summary["setup"] = {{"bed_normal", {u.normal.x, u.normal.y, u.normal.z}},
+                             {"start", {u.start.x, u.start.y, u.start.z}},
+                             {"initial_velocity", {u.velocity.x, u.velocity.y, u.velocity.z}},
+                             {"drop_height", spec.drop_height},
+                             {"incident_angle_deg", spec.incident_angle},
+                             {"bedrock",
+                              {{"kn", spec.bedrock.kn},
+                               {"ks", spec.bedrock.ks},
+                               {"mu", spec.bedrock.mu},
+                               {"alpha_n", spec.bedrock.beta_n},
+                               {"alpha_s", spec.bedrock.beta_s}}}};
+  result.wall_seconds = o.wall_seconds;
+  result.steps = sim.steps();
+  return result;
+}
+
+} // namespace rl

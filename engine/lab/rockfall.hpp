@@ -1,0 +1,86 @@
+// The rockfall lab (thesis ch. IV §4): a block dropped onto bedrock. The block is a rigid clump
+// (member spheres with the body's own mass and inertia), a single sphere of the same volume, or
+// a packed block of spheres held by parallel bonds; the bedrock is one plane wall (no particles),
+// inclined so that the vertical fall meets it at the incident angle. A probe
+// (lab/rockfall_probe.hpp) follows every impact through its phases and measures the energy
+// coefficients R_n^E, R_t^E (Eqs. 10-11) and the velocity ratios the field tests quote.
+// Engine-only: the block arrives as spheres + mass properties (geometry/ builds them).
+#pragma once
+
+#include "body/clump_builder.hpp"
+#include "bond/bond.hpp"
+#include "core/material.hpp"
+#include "core/quat.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rl {
+
+enum class RockfallBlockKind { Clump, Sphere, Bonded };
+
+// The block in its body frame: principal axes, origin at the centre of mass.
+struct RockfallBlock {
+  RockfallBlockKind kind = RockfallBlockKind::Clump;
+  std::vector<ClumpMember> spheres; // clump members or the packed spheres (Bonded), body frame
+  double volume = 0;                // m^3 of the body (SH surface), sets the mass with the density
+  Vec3 inertia_per_density;         // principal moments / density, m^5 (Clump)
+  std::string source;               // where it came from (for the summary)
+  double equivalent_length() const; // edge of the cube of the same volume (thesis Table 1)
+};
+
+// A clump block becomes a sphere of the same volume and mass (thesis Fig. 11, "sphere model").
+RockfallBlock equivalent_sphere(const RockfallBlock& b);
+
+struct RockfallSpec {
+  RockfallBlock block;
+  double density = 2390;      // kg/m^3 (thesis Table 2)
+  Material rock;              // block contacts between its own spheres (Bonded), Table 3
+  ContactParams bedrock;      // k_n^w, k_s^w, mu, beta_n = alpha_n, beta_s = alpha_s (Eqs. 8-9)
+  BondParams bond;            // parallel bond of a Bonded block (Table 3)
+  double drop_height = 1.6;   // m, vertical free fall to the first contact (thesis §4.2)
+  double incident_angle = 90; // deg between the trajectory and the bedrock surface (90: normal)
+  double incident_speed = 0;  // m/s at first contact; 0: from the drop height (free fall)
+  Vec3 spin;                  // initial angular velocity, rad/s (world)
+  Quat orientation;           // initial orientation of the block (body -> world)
+  double duration = 2.0;      // s of simulated time at most (thesis §4.2)
+  int max_impacts = 0;        // stop after this many completed impacts (0: no limit)
+  double region_lengths = 10; // stop once the block is this many equivalent lengths (edge of
+                              // the region) away from the first impact point, along the bed
+  double rest_speed = 1e-3;   // m/s: at rest when in contact and slower than this
+  double gravity = 9.81;      // m/s^2
+  double safety_factor = 0.3; // of the critical time step
+  double time_step = 0;       // s; 0: t_c / contact_steps (see below), at most the safety step
+  double contact_steps = 100; // steps per single-member bed contact t_c = pi sqrt(m / k_n^w)
+  int threads = 0;            // OpenMP threads; 0: runtime default
+};
+
+// Drop geometry derived from the spec: the bedrock normal and the block's start.
+struct RockfallSetup {
+  Vec3 normal;          // bedrock normal (unit, up-slope side)
+  Vec3 start;           // initial centre of mass
+  Vec3 velocity;        // initial velocity
+  double fall_distance; // vertical distance to the first contact
+};
+RockfallSetup rockfall_setup(const RockfallSpec& s);
+
+struct RockfallOutcome {
+  nlohmann::json summary; // run summary with "rockfall" results
+  double wall_seconds = 0;
+  std::uint64_t steps = 0;
+};
+
+struct RockfallOutput {
+  std::string dir;             // empty: no files (tests, studies)
+  double history_interval = 0; // s; 0: about 2000 rows over the run
+  double snapshot_interval = 0;
+};
+
+// Builds the scene, runs to the end (duration, region left, rest or max_impacts) and returns the
+// summary. Throws SceneError on an inconsistent spec.
+RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out = {});
+
+} // namespace rl

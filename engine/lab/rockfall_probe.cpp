@@ -1,0 +1,231 @@
+#include "lab/rockfall_probe.hpp"
+
+#include "core/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rl {
+
+RockfallProbe::RockfallProbe(RockfallBody body, RockfallProbeOptions opt)
+    : body_(std::move(body)), opt_(opt) {}
+
+RockfallSample RockfallProbe::sample(const Simulation& sim) const {
+  RockfallSample s;
+  s.t = sim.ledger_time();
+  const double back = sim.steps() > 0 ? sim.dt() : 0.0; // positions are one step ahead
+  if (body_.clump >= 0) {
+    const auto c = std::size_t(body_.clump);
+    const Clumps& K = sim.clumps();
+    s.v = sim.clump_velocity(c);
+    s.w = sim.clump_angular_velocity(c);
+    s.x = K.pos[c] - K.vel[c] * back;
+  } else {
+    const Particles& P = sim.particles();
+    double m = 0;
+    for (auto i : body_.particles) {
+      m += P.mass[i];
+      s.x += (P.pos[i] - P.vel[i] * back) * P.mass[i];
+      s.v += sim.velocity(i) * P.mass[i];
+    }
+    s.x = s.x / m;
+    s.v = s.v / m;
+    if (body_.particles.size() == 1) s.w = sim.angular_velocity(body_.particles[0]);
+  }
+  const Vec3 n = opt_.normal;
+  s.vn = dot(s.v, n);
+  const Vec3 vt = s.v - n * s.vn;
+  s.vt = norm(vt);
+  const Ledger L = sim.ledger();
+  s.ek = L.kinetic();
+  s.ekn = 0.5 * body_.mass * s.vn * s.vn;
+  s.ekt = 0.5 * body_.mass * s.vt * s.vt;
+  // Rotation (and, for a bonded block, the internal vibration): what translation leaves.
+  s.ekr = s.ek - s.ekn - s.ekt;
+  s.es = L.strain;
+  s.eb = L.potential - opt_.reference_potential;
+  s.ef = L.dissipated();
+  s.total = s.ek + s.es + s.eb + s.ef - L.wall_work;
+  s.contacts = sim.walls()[opt_.wall].contacts;
+  return s;
+}
+
+void RockfallProbe::on_start(const Simulation& sim) {
+  last_ = prev_ = sample(sim);
+  w0_ = last_.eb + last_.ek + last_.es; // Eq. 4: the initial energy, E_b0 + E_k0
+  total0_ = last_.total;
+}
+
+// Coefficients of one impact (Eqs. 10-11 and the field tests' velocity ratios).
+void RockfallProbe::finish_impact(RockfallImpact& im) const {
+  const RockfallSample &a = im.p1, &b = im.p2, &c = im.p3;
+  const double vn_in = -a.vn;
+  im.e_n = vn_in > 0 ? b.vn / vn_in : 0;
+  const double speed_in = std::sqrt(a.vn * a.vn + a.vt * a.vt);
+  im.e_t = a.vt > 1e-6 * speed_in ? b.vt / a.vt : -1;
+  // E_k3 is the tangential + rotational kinetic energy at the rebound limit. On an inclined bed
+  // the tangential part of gravity works on the block in flight; that work (E_b3 below) is
+  // taken out so that both coefficients describe the state the impact left, as on a
+  // horizontal bed (where E_b3 = 0 and Eqs. 10-11 are literal).
+  const Vec3 g = opt_.gravity, n = opt_.normal;
+  const Vec3 gt = g - n * dot(g, n);
+  im.eb3 = -body_.mass * dot(gt, c.x - b.x);
+  const double e1 = a.eb + a.ek + a.es;
+  const double ek3 = c.ekt + c.ekr;
+  const double num_n = b.eb + (b.ek - (ek3 + im.eb3)) + b.es; // Eq. 10
+  const double num_t = im.eb3 + ek3 + c.es;                   // Eq. 11
+  im.rn_energy = e1 > 0 ? std::sqrt(std::max(0.0, num_n) / e1) : 0;
+  im.rt_energy = e1 > 0 ? std::sqrt(std::max(0.0, num_t) / e1) : 0;
+  im.complete = true;
+}
+
+void RockfallProbe::on_step(const Simulation& sim) {
+  prev_ = last_;
+  last_ = sample(sim);
+  const RockfallSample& s = last_;
+  max_closure_ = std::max(max_closure_, std::abs(s.total - total0_));
+  const bool touching = s.contacts > 0;
+  switch (phase_) {
+  case Phase::FreeFall:
+    if (touching) {
+      RockfallImpact im;
+      im.p1 = prev_.contacts == 0 ? prev_ : s; // the last state before the contact
+      impacts_.push_back(im);
+      phase_ = Phase::Contact;
+      if (!have_first_point_) first_point_ = s.x, have_first_point_ = true;
+    }
+    break;
+  case Phase::Contact: {
+    RockfallImpact& im = impacts_.back();
+    if (!im.compression_found && s.vn >= 0) im.compression = s, im.compression_found = true;
+    if (!touching) {
+      im.p2 = s;
+      ++im.separations;
+      phase_ = Phase::Flight;
+      rising_ = s.vn > 0;
+    }
+    break;
+  }
+  case Phase::Flight: {
+    RockfallImpact& im = impacts_.back();
+    if (touching) {
+      phase_ = Phase::Contact; // touched again before the rebound limit: the same impact
+      rising_ = false;
+    } else if (s.vn > 0) {
+      rising_ = true;
+    } else if (rising_) { // normal velocity back to zero after rising: the rebound limit
+      im.p3 = s;
+      finish_impact(im);
+      phase_ = Phase::FreeFall;
+      rising_ = false;
+      int done = 0;
+      for (const auto& i : impacts_)
+        done += i.complete;
+      if (opt_.max_impacts > 0 && done >= opt_.max_impacts)
+        stop_ = true, stop_reason_ = "max_impacts";
+    }
+    break;
+  }
+  }
+  if (!stop_ && touching && impacts_.size() > 0 && s.t - impacts_.back().p1.t > 0.05) {
+    const double spin_speed = norm(s.w) * body_.equivalent_length * 0.5;
+    if (norm(s.v) < opt_.rest_speed && spin_speed < opt_.rest_speed)
+      stop_ = true, stop_reason_ = "at_rest";
+  }
+  // Outside the region (ten equivalent lengths) nothing more is measured; an impact still in
+  // flight is first followed to its rebound limit.
+  if (!stop_ && have_first_point_ && opt_.region_half > 0 && phase_ == Phase::FreeFall) {
+    Vec3 d = s.x - first_point_;
+    d -= opt_.normal * dot(d, opt_.normal);
+    if (norm(d) > opt_.region_half) stop_ = true, stop_reason_ = "left_region";
+  }
+}
+
+void RockfallProbe::columns(std::vector<std::string>& c) const {
+  for (const char* k : {"rf_Ek", "rf_Ek_normal", "rf_Ek_tangential", "rf_Ek_rotation", "rf_Es",
+                        "rf_Eb", "rf_Ef", "rf_W0", "rf_closure", "rf_vn", "rf_vt", "rf_omega",
+                        "rf_contacts", "rf_phase", "rf_impact"})
+    c.emplace_back(k);
+}
+
+void RockfallProbe::values(const Simulation&, std::vector<double>& v) const {
+  const RockfallSample& s = last_;
+  for (double x : {s.ek, s.ekn, s.ekt, s.ekr, s.es, s.eb, s.ef, w0_, s.total - total0_, s.vn, s.vt,
+                   norm(s.w), double(s.contacts), double(int(phase_)), double(impacts_.size())})
+    v.push_back(x);
+}
+
+namespace {
+nlohmann::json vec(const Vec3& v) {
+  return {v.x, v.y, v.z};
+}
+nlohmann::json sample_json(const RockfallSample& s) {
+  return {{"time", s.t},
+          {"position", vec(s.x)},
+          {"velocity", vec(s.v)},
+          {"omega", vec(s.w)},
+          {"v_normal", s.vn},
+          {"v_tangential", s.vt},
+          {"Ek", s.ek},
+          {"Ek_normal", s.ekn},
+          {"Ek_tangential", s.ekt},
+          {"Ek_rotation", s.ekr},
+          {"Es", s.es},
+          {"Eb", s.eb},
+          {"Ef", s.ef},
+          {"contacts", s.contacts}};
+}
+double angle_deg(double vn, double vt) {
+  return std::atan2(std::abs(vn), vt) * 180.0 / M_PI;
+}
+} // namespace
+
+nlohmann::json impact_json(const RockfallImpact& im) {
+  nlohmann::json j;
+  j["complete"] = im.complete;
+  j["first_contact"] = sample_json(im.p1);
+  if (im.compression_found) j["compression_limit"] = sample_json(im.compression);
+  if (im.separations > 0) j["separation"] = sample_json(im.p2);
+  if (im.complete) {
+    j["rebound_limit"] = sample_json(im.p3);
+    j["contact_duration"] = im.p2.t - im.p1.t;
+    j["separations"] = im.separations;
+    j["incident_speed"] = std::hypot(im.p1.vn, im.p1.vt);
+    j["incident_angle_deg"] = angle_deg(im.p1.vn, im.p1.vt);
+    j["rebound_speed"] = std::hypot(im.p2.vn, im.p2.vt);
+    j["rebound_angle_deg"] = angle_deg(im.p2.vn, im.p2.vt);
+    j["e_normal"] = im.e_n;
+    j["e_tangential"] = im.e_t < 0 ? nlohmann::json(nullptr) : nlohmann::json(im.e_t);
+    j["Rn_E"] = im.rn_energy;
+    j["Rt_E"] = im.rt_energy;
+    j["Eb3_tangential_gravity"] = im.eb3;
+  }
+  return j;
+}
+
+nlohmann::json RockfallProbe::results(const Simulation&) const {
+  nlohmann::json r;
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& im : impacts_)
+    list.push_back(impact_json(im));
+  r["impacts"] = list;
+  r["W0"] = w0_;
+  r["ledger_closure_max"] = max_closure_;
+  r["ledger_closure_relative_to_W0"] = w0_ > 0 ? max_closure_ / w0_ : 0;
+  r["ledger_closure_final_relative_to_W0"] = w0_ > 0 ? std::abs(last_.total - total0_) / w0_ : 0;
+  r["stop_reason"] = stop_reason_.empty() ? "duration" : stop_reason_;
+  if (!impacts_.empty() && impacts_[0].complete) {
+    const auto& f = impacts_[0];
+    r["first"] = {{"Rn_E", f.rn_energy},
+                  {"Rt_E", f.rt_energy},
+                  {"e_normal", f.e_n},
+                  {"e_tangential", f.e_t < 0 ? nlohmann::json(nullptr) : nlohmann::json(f.e_t)}};
+  }
+  return r;
+}
+
+std::unique_ptr<RockfallProbe> make_rockfall_probe(RockfallBody body, RockfallProbeOptions opt) {
+  return std::make_unique<RockfallProbe>(std::move(body), opt);
+}
+
+} // namespace rl

@@ -1,0 +1,99 @@
+// The rockfall probe: follows the block through each impact on the bedrock wall and measures it.
+//   phases (thesis §4.1): free fall -> first contact (point 1, the last state before it) ->
+//   compression limit (normal velocity zero in contact) -> separation (point 2; a re-contact
+//   before the rebound limit belongs to the same impact, e.g. a corner lifting off while the
+//   block still approaches, then another corner hitting) -> rebound limit (point 3: normal
+//   velocity zero in flight, the top of the bounce, Fig. 11 V_N3) -> next impact.
+//   energies (Eqs. 4-7): E_k split into normal ("vertical"), tangential ("horizontal") and
+//   rotational parts relative to the bedrock, E_s, E_b = gravity potential above the level of the
+//   first contact (Eq. 5 with E_b0 = m g h), E_f (all dissipation), W_0 = E_b0 + E_k0.
+//   coefficients: R_n^E, R_t^E (Eqs. 10-11) and the field tests' velocity ratios
+//   e_n = v_n,out / v_n,in, e_t = v_t,out / v_t,in (Table 1).
+#pragma once
+
+#include "core/vec3.hpp"
+#include "lab/probe.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace rl {
+
+// What the probe watches: one clump, or a set of free particles (sphere, bonded block).
+struct RockfallBody {
+  long clump = -1;                      // clump index, or -1
+  std::vector<std::uint32_t> particles; // used when clump < 0
+  double mass = 0;
+  double equivalent_length = 0; // m
+};
+
+struct RockfallProbeOptions {
+  std::size_t wall = 0;
+  Vec3 normal{0, 0, 1}; // bedrock normal
+  Vec3 gravity{0, 0, -9.81};
+  double reference_potential = 0; // ledger potential at the first-contact level (E_b = 0)
+  int max_impacts = 0;
+  double region_half = 0;   // m along the bed from the first impact point; 0: no limit
+  double rest_speed = 1e-3; // m/s
+};
+
+// Kinematic and energy state of the block at one instant (the ledger time).
+struct RockfallSample {
+  double t = 0;
+  Vec3 x, v, w;          // centre of mass, its velocity, angular velocity (clump)
+  double vn = 0, vt = 0; // normal (> 0: away from the bed) and tangential speed
+  double ek = 0, ekn = 0, ekt = 0, ekr = 0; // Eq. 6 and its split
+  double es = 0, eb = 0, ef = 0;            // Eq. 7, Eq. 5, dissipated
+  double total = 0;                         // E_k + E_s + E_b + E_f (Eq. 4 left side)
+  int contacts = 0;                         // touching members on the bedrock
+};
+
+struct RockfallImpact {
+  RockfallSample p1, compression, p2, p3;
+  bool compression_found = false, complete = false;
+  int separations = 0;      // > 1: the block touched again before the rebound limit (chatter)
+  double e_n = 0, e_t = -1; // velocity ratios (e_t < 0: undefined, no tangential incidence)
+  double rn_energy = 0, rt_energy = 0; // Eqs. 10-11
+  double eb3 = 0;                      // tangential gravity work in flight, removed (see .cpp)
+};
+
+class RockfallProbe : public Probe {
+public:
+  RockfallProbe(RockfallBody body, RockfallProbeOptions opt);
+  std::string name() const override { return "rockfall"; }
+  void on_start(const Simulation& sim) override;
+  void on_step(const Simulation& sim) override;
+  bool wants_stop() const override { return stop_; }
+  void columns(std::vector<std::string>& c) const override;
+  void values(const Simulation& sim, std::vector<double>& v) const override;
+  nlohmann::json results(const Simulation& sim) const override;
+
+  const std::vector<RockfallImpact>& impacts() const { return impacts_; }
+  double w0() const { return w0_; }
+  double max_closure_error() const { return max_closure_; } // |Eq. 4 total - W_0|, J
+  const std::string& stop_reason() const { return stop_reason_; }
+
+private:
+  RockfallSample sample(const Simulation& sim) const;
+  void finish_impact(RockfallImpact& im) const;
+
+  enum class Phase { FreeFall, Contact, Flight };
+  RockfallBody body_;
+  RockfallProbeOptions opt_;
+  Phase phase_ = Phase::FreeFall;
+  RockfallSample last_, prev_;
+  std::vector<RockfallImpact> impacts_;
+  double w0_ = 0, total0_ = 0, max_closure_ = 0;
+  bool rising_ = false; // moving away from the bed since the last separation
+  bool have_first_point_ = false;
+  Vec3 first_point_;
+  bool stop_ = false;
+  std::string stop_reason_;
+};
+
+std::unique_ptr<RockfallProbe> make_rockfall_probe(RockfallBody body, RockfallProbeOptions opt);
+
+nlohmann::json impact_json(const RockfallImpact& im);
+
+} // namespace rl

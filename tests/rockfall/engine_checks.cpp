@@ -1,0 +1,112 @@
+// Rockfall lab, engine level: a sphere on a rigid plane against the spring-dashpot solution, the
+// energy ledger through impacts, thread-count independence.
+#include "lab/rockfall.hpp"
+#include "lab/rockfall_probe.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using namespace rl;
+
+// A 0.1 m sphere (A06-sized) in Table 3 bedrock stiffness.
+RockfallSpec sphere_spec(double beta_n, double beta_s, double mu) {
+  RockfallSpec s;
+  RockfallBlock b;
+  b.kind = RockfallBlockKind::Clump;
+  b.volume = 0.099 * 0.099 * 0.099;
+  b.spheres = {{Vec3{}, 0.05}};
+  const double r = std::cbrt(3 * b.volume / (4 * M_PI));
+  b.spheres[0].radius = r;
+  b.inertia_per_density = Vec3{1, 1, 1} * (0.4 * b.volume * r * r);
+  s.block = equivalent_sphere(b);
+  s.bedrock.kn = 4.6e8;
+  s.bedrock.ks = 1.0e8;
+  s.bedrock.mu = mu;
+  s.bedrock.beta_n = beta_n;
+  s.bedrock.beta_s = beta_s;
+  s.max_impacts = 1;
+  return s;
+}
+
+const nlohmann::json& first_impact(const nlohmann::json& summary) {
+  return summary["results"]["rockfall"]["impacts"][0];
+}
+
+TEST(RockfallSphere, NoDampingRestitutionIsOne) {
+  const auto o = run_rockfall(sphere_spec(0, 0, 0.6));
+  const auto& im = first_impact(o.summary);
+  ASSERT_TRUE(im["complete"].get<bool>());
+  EXPECT_NEAR(im["Rn_E"].get<double>(), 1.0, 1e-3);
+  EXPECT_NEAR(im["e_normal"].get<double>(), 1.0, 1e-3);
+  EXPECT_NEAR(im["Rt_E"].get<double>(), 0.0, 1e-3); // no rotation, no tangential motion
+  // Incident speed from the 1.6 m drop.
+  EXPECT_NEAR(im["incident_speed"].get<double>(), std::sqrt(2 * 9.81 * 1.6), 1e-3);
+}
+
+TEST(RockfallSphere, DampedRestitutionMatchesSpringDashpot) {
+  for (double zeta : {0.05, 0.09, 0.2}) {
+    const auto o = run_rockfall(sphere_spec(zeta, 0, 0.6));
+    const auto& im = first_impact(o.summary);
+    ASSERT_TRUE(im["complete"].get<bool>());
+    const double e = std::exp(-M_PI * zeta / std::sqrt(1 - zeta * zeta));
+    EXPECT_NEAR(im["e_normal"].get<double>() / e, 1.0, 5e-3) << "zeta " << zeta;
+    // Normal impact: the energy coefficient is the velocity ratio.
+    EXPECT_NEAR(im["Rn_E"].get<double>() / e, 1.0, 5e-3) << "zeta " << zeta;
+  }
+}
+
+TEST(RockfallSphere, InclinedBedSplitsNormalAndTangential) {
+  auto s = sphere_spec(0, 0, 0.0); // frictionless: tangential velocity kept, normal reversed
+  s.incident_angle = 60;
+  const auto o = run_rockfall(s);
+  const auto& im = first_impact(o.summary);
+  ASSERT_TRUE(im["complete"].get<bool>());
+  EXPECT_NEAR(im["incident_angle_deg"].get<double>(), 60, 0.05);
+  EXPECT_NEAR(im["e_normal"].get<double>(), 1.0, 1e-3);
+  EXPECT_NEAR(im["e_tangential"].get<double>(), 1.0, 1e-3);
+  const double ct = std::cos(60 * M_PI / 180), st = std::sin(60 * M_PI / 180);
+  EXPECT_NEAR(im["Rn_E"].get<double>(), st, 2e-3); // sqrt(E_kn / E_1)
+  EXPECT_NEAR(im["Rt_E"].get<double>(), ct, 2e-3); // sqrt(E_kt / E_1)
+}
+
+// A rough two-lobed clump with friction and damping: rotation appears, the ledger closes.
+RockfallSpec lobed_spec(int threads) {
+  RockfallSpec s;
+  RockfallBlock& b = s.block;
+  b.kind = RockfallBlockKind::Clump;
+  b.spheres = {{{-0.025, 0, 0}, 0.035}, {{0.03, 0.004, 0.002}, 0.03}, {{0, 0.02, -0.01}, 0.025}};
+  b.volume = 0.099 * 0.099 * 0.099 * 0.6;
+  b.inertia_per_density = Vec3{0.4, 0.9, 1.0} * (b.volume * 0.04 * 0.04);
+  s.orientation = normalized(Quat{0.95, 0.1, 0.2, 0.05});
+  s.bedrock.kn = 4.6e8;
+  s.bedrock.ks = 1.0e8;
+  s.bedrock.mu = 0.6;
+  s.bedrock.beta_n = 0.09;
+  s.bedrock.beta_s = 0.14;
+  s.incident_angle = 82;
+  s.duration = 1.0;
+  s.threads = threads;
+  return s;
+}
+
+TEST(RockfallClump, LedgerClosesThroughImpacts) {
+  const auto o = run_rockfall(lobed_spec(0));
+  const auto& r = o.summary["results"]["rockfall"];
+  ASSERT_GE(r["impacts"].size(), 1u);
+  EXPECT_LT(r["ledger_closure_relative_to_W0"].get<double>(), 1e-3);
+  const auto& im = r["impacts"][0];
+  ASSERT_TRUE(im["complete"].get<bool>());
+  EXPECT_GT(im["rebound_limit"]["Ek_rotation"].get<double>(), 0.0); // the block spins
+  EXPECT_LT(im["Rn_E"].get<double>(), 1.0);
+}
+
+TEST(RockfallClump, IdenticalAcrossThreadCounts) {
+  const auto a = run_rockfall(lobed_spec(1));
+  const auto b = run_rockfall(lobed_spec(2));
+  EXPECT_EQ(a.summary["results"]["rockfall"].dump(), b.summary["results"]["rockfall"].dump());
+}
+
+} // namespace

@@ -1,0 +1,81 @@
+// Rockfall lab against the field: test A06 (thesis Table 1) from the scanned stone with the
+// damping calibrated on A06 (samples/rockfall/field_tests/A06.toml, calibrated by
+// `rocklab rockfall A06.toml --calibrate`, docs/ROCKFALL.md), seed reproducibility, input errors.
+#include "scenario/rockfall_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using namespace rl;
+
+const std::string kA06 = std::string(ROCKLAB_SAMPLES) + "/rockfall/field_tests/A06.toml";
+
+TEST(RockfallField, A06NormalCoefficientMatchesField) {
+  RockfallScenario s = load_rockfall_scenario(kA06);
+  const nlohmann::json j = run_rockfall_scenario(s, {});
+  const auto& c = j["field_comparison"];
+  ASSERT_TRUE(c.contains("Rn_E")) << j["results"].dump(2);
+  const double rn = c["Rn_E"].get<double>(), rt = c["Rt_E"].get<double>();
+  std::printf("A06: Rn_E %.4f (field 0.63), Rt_E %.4f (field 0.21), e_n %.4f, e_t %s\n", rn, rt,
+              c["e_normal"].get<double>(), c["e_tangential"].dump().c_str());
+  EXPECT_NEAR(rn, 0.63, 0.05);
+  EXPECT_LT(j["results"]["rockfall"]["ledger_closure_relative_to_W0"].get<double>(), 1e-3);
+  // The block rotates: part of the outgoing energy is rotational.
+  EXPECT_GT(j["results"]["rockfall"]["impacts"][0]["rebound_limit"]["Ek_rotation"].get<double>(),
+            0.0);
+}
+
+// The simulation is identical for any thread count given the block. (The reconstruction itself
+// is not: geometry/'s SH fit differs in the last bits between thread counts, see
+// docs/ROCKFALL.md; so the block is built once here.)
+TEST(RockfallField, IdenticalAcrossThreadsAndReproducibleWithSeed) {
+  auto block = [](std::uint64_t seed) {
+    RockfallScenario s = load_rockfall_scenario(kA06);
+    s.seed = seed;
+    s.random_orientation = true;
+    s.spec.duration = 0.8;
+    build_block(s);
+    return s;
+  };
+  auto run = [](RockfallSpec spec, int threads) {
+    spec.threads = threads;
+    return run_rockfall(spec).summary["results"]["rockfall"].dump();
+  };
+  const RockfallScenario s7 = block(7), s7b = block(7), s8 = block(8);
+  const std::string a = run(s7.spec, 1), b = run(s7.spec, 2), c = run(s7b.spec, 1),
+                    d = run(s8.spec, 1);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, c);
+  EXPECT_NE(a, d);
+}
+
+TEST(RockfallScenarioFile, ErrorsNameFileAndLine) {
+  const std::string text = "title = \"x\"\n[block]\nmesh = \"nowhere.ply\"\n";
+  try {
+    parse_rockfall_scenario(text, "bad.toml");
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:3:"), std::string::npos) << e.what();
+  }
+  const std::string t2 = "[block]\ndir = \".\"\n[drop]\nincident_angle = 120\n";
+  try {
+    parse_rockfall_scenario(t2, "bad2.toml");
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad2.toml:2:"), std::string::npos) << e.what();
+  }
+  const std::string t3 = "[block]\nmesh = \"" + std::string(ROCKLAB_SAMPLES) +
+                         "/stones/low_res_AAA.ply\"\n[drop]\nincident_angle = 120\n";
+  try {
+    parse_rockfall_scenario(t3, "bad3.toml");
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad3.toml:4:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("incident_angle"), std::string::npos) << e.what();
+  }
+}
+
+} // namespace
