@@ -36,7 +36,8 @@ int triaxial_command(const TriaxialArgs& a) {
   if (a.threads > 0) sc.test.threads = sc.specimen.threads = a.threads;
   if (a.sigma3 >= 0) {
     sc.test.sigma3 = a.sigma3;
-    sc.test.path = a.sigma3 > 0 ? TriaxialPath::Compression : TriaxialPath::Uniaxial;
+    if (sc.test.path == TriaxialPath::Compression || sc.test.path == TriaxialPath::Uniaxial)
+      sc.test.path = a.sigma3 > 0 ? TriaxialPath::Compression : TriaxialPath::Uniaxial;
   }
   std::error_code ec;
   fs::create_directories(a.out, ec);
@@ -46,8 +47,7 @@ int triaxial_command(const TriaxialArgs& a) {
   if (!a.quiet) describe(sp, sc.specimen_file.empty() ? "(generated)" : sc.specimen_file);
   save_specimen(sp, (fs::path(a.out) / "specimen").string());
 
-  std::vector<double> confinements{sc.test.path == TriaxialPath::Compression ? sc.test.sigma3
-                                                                             : 0.0};
+  std::vector<double> confinements{sc.test.path != TriaxialPath::Uniaxial ? sc.test.sigma3 : 0.0};
   if (a.envelope) {
     if (sc.confinements.empty())
       throw std::runtime_error(a.scenario + ": --envelope needs 'confinements' in [test]");
@@ -65,7 +65,8 @@ int triaxial_command(const TriaxialArgs& a) {
   for (double s3 : confinements) {
     TriaxialSpec t = sc.test;
     t.sigma3 = s3;
-    t.path = s3 > 0 ? TriaxialPath::Compression : TriaxialPath::Uniaxial;
+    if (t.path == TriaxialPath::Compression || t.path == TriaxialPath::Uniaxial)
+      t.path = s3 > 0 ? TriaxialPath::Compression : TriaxialPath::Uniaxial;
     std::string dir = a.out;
     if (a.envelope) {
       char name[64];

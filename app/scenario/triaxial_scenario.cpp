@@ -199,13 +199,16 @@ void read_bond(Table& t, TriaxialSpec& ts, const SpecimenSpec& sp) {
 
 void read_test(Table& t, TriaxialScenario& s) {
   TriaxialSpec& p = s.test;
-  p.path = t.choice("path", "compression", {"compression", "uniaxial"}) == "compression"
-               ? TriaxialPath::Compression
-               : TriaxialPath::Uniaxial;
-  p.sigma3 = t.non_negative("sigma3", p.path == TriaxialPath::Compression ? 5e6 : 0);
-  if (p.path == TriaxialPath::Compression && !(p.sigma3 > 0))
+  const std::string path = t.choice(
+      "path", "compression", {"compression", "uniaxial", "lateral_extension", "axial_extension"});
+  p.path = path == "compression"         ? TriaxialPath::Compression
+           : path == "uniaxial"          ? TriaxialPath::Uniaxial
+           : path == "lateral_extension" ? TriaxialPath::LateralExtension
+                                         : TriaxialPath::AxialExtension;
+  p.sigma3 = t.non_negative("sigma3", p.path == TriaxialPath::Uniaxial ? 0 : 5e6);
+  if (p.path != TriaxialPath::Uniaxial && !(p.sigma3 > 0))
     t.fail(*t.node("sigma3"),
-           "'sigma3' in [test] must be > 0 for a compression test (or path = \"uniaxial\")");
+           "'sigma3' in [test] must be > 0 for a confined test (or path = \"uniaxial\")");
   s.confinements = t.numbers("confinements");
   for (double c : s.confinements)
     if (!(c >= 0)) t.fail(*t.node("confinements"), "'confinements' in [test] must be >= 0 (Pa)");

@@ -26,8 +26,8 @@ Scene triaxial_scene(const Specimen& s, const TriaxialSpec& spec) {
                      "' (known: " + bond_model_names() + ")");
   if (!(spec.bond.kn > 0)) throw SceneError("triaxial: the bond group needs kn > 0");
   if (!(spec.mass_scale > 0)) throw SceneError("triaxial: mass_scale must be > 0");
-  if (spec.path == TriaxialPath::Compression && !(spec.sigma3 > 0))
-    throw SceneError("triaxial: a compression test needs sigma3 > 0 (use the uniaxial path)");
+  if (spec.path != TriaxialPath::Uniaxial && !(spec.sigma3 > 0))
+    throw SceneError("triaxial: a confined test needs sigma3 > 0 (use the uniaxial path)");
   Scene sc;
   Material m;
   m.name = "grain";
@@ -127,11 +127,12 @@ void TriaxialLoading::on_start(const Simulation&) {
   const double eps_step =
       spec_.strain_rate > 0 ? spec_.strain_rate * sim_.dt() : spec_.strain_per_step;
   v_platen_ = 0.5 * eps_step * h0_ / sim_.dt();
+  dir_ = spec_.path == TriaxialPath::AxialExtension ? -1 : 1;
   W[kBottom].servo.enabled = W[kTop].servo.enabled = false;
-  W[kBottom].velocity = W[kBottom].normal * v_platen_;
-  W[kTop].velocity = W[kTop].normal * v_platen_;
+  W[kBottom].velocity = W[kBottom].normal * (dir_ * v_platen_);
+  W[kTop].velocity = W[kTop].normal * (dir_ * v_platen_);
   Wall& lat = W[kLateral];
-  if (spec_.path == TriaxialPath::Compression) {
+  if (spec_.path != TriaxialPath::Uniaxial) {
     lat.servo.enabled = true;
     lat.servo.target_stress = spec_.sigma3;
     lat.servo.max_velocity = 1e-4 * min_radius(sim_) / sim_.dt();
@@ -162,7 +163,7 @@ TriaxialRecord TriaxialLoading::measure() const {
   const LabBox b = measure_box(W, shape_);
   TriaxialRecord r{};
   r.eps_a = (h0_ - b.height()) / h0_;
-  if (spec_.path == TriaxialPath::Compression) {
+  if (spec_.path != TriaxialPath::Uniaxial) {
     r.eps_l = (r0_ - b.radius) / r0_;
     r.sigma3 = W[kLateral].stress();
   } else {
@@ -189,15 +190,21 @@ TriaxialRecord TriaxialLoading::measure() const {
 
 void TriaxialLoading::on_step(const Simulation&) {
   auto& W = sim_.walls();
-  if (spec_.path == TriaxialPath::Compression) refresh_stress_areas(W, shape_);
+  if (spec_.path != TriaxialPath::Uniaxial) refresh_stress_areas(W, shape_);
+  if (spec_.path == TriaxialPath::LateralExtension || spec_.path == TriaxialPath::AxialExtension) {
+    // constant mean stress: sigma_3 follows sigma_1 (Sect. 5.2)
+    const double s1 = 0.5 * (W[kBottom].stress() + W[kTop].stress());
+    W[kLateral].servo.target_stress = std::max(0.0, 0.5 * (3 * spec_.sigma3 - s1));
+  }
   ++steps_;
   if (steps_ % spec_.record_every != 0) return;
   const TriaxialRecord r = measure();
   rec_.push_back(r);
-  if (r.q > peak_q_) peak_q_ = r.q, peak_eps_ = r.eps_a, peak_index_ = rec_.size() - 1;
-  const bool past =
-      r.eps_a > peak_eps_ + spec_.post_peak_strain && r.q < spec_.stop_fraction * peak_q_;
-  stop_ = past || r.eps_a > spec_.max_strain;
+  // Peak and stop on the deviator in the loading direction (q < 0 in axial extension).
+  const double d = dir_ * r.q, e = dir_ * r.eps_a;
+  if (d > peak_q_) peak_q_ = d, peak_eps_ = e, peak_index_ = rec_.size() - 1;
+  const bool past = e > peak_eps_ + spec_.post_peak_strain && d < spec_.stop_fraction * peak_q_;
+  stop_ = past || e > spec_.max_strain;
 }
 
 void TriaxialLoading::columns(std::vector<std::string>& c) const {
@@ -227,7 +234,8 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 
 nlohmann::json TriaxialLoading::results(const Simulation& sim) const {
   nlohmann::json j;
-  j["path"] = spec_.path == TriaxialPath::Compression ? "compression" : "uniaxial";
+  const char* paths[] = {"compression", "uniaxial", "lateral_extension", "axial_extension"};
+  j["path"] = paths[int(spec_.path)];
   j["model"] = spec_.model;
   j["sigma3_target"] = spec_.sigma3;
   j["records"] = rec_.size();
@@ -235,13 +243,17 @@ nlohmann::json TriaxialLoading::results(const Simulation& sim) const {
   // Elastic part: pre-peak records with q between 10 % and 50 % of the peak.
   std::vector<double> ea, q, el;
   for (std::size_t k = 0; k <= peak_index_; ++k)
-    if (rec_[k].q >= 0.1 * peak_q_ && rec_[k].q <= 0.5 * peak_q_)
+    if (dir_ * rec_[k].q >= 0.1 * peak_q_ && dir_ * rec_[k].q <= 0.5 * peak_q_)
       ea.push_back(rec_[k].eps_a), q.push_back(rec_[k].q), el.push_back(rec_[k].eps_l);
   const double E = ea.size() >= 3 ? slope(ea, q) : 0;
   const double nu = ea.size() >= 3 ? -slope(ea, el) : 0;
   const TriaxialRecord& pk = rec_[peak_index_];
   const TriaxialRecord& last = rec_.back();
-  const bool post_peak = stop_ && last.eps_a <= spec_.max_strain;
+  const bool post_peak = stop_ && dir_ * last.eps_a <= spec_.max_strain;
+  // Mean stress drift over the loading (the extension paths keep it constant).
+  double p_drift = 0;
+  for (const auto& r : rec_)
+    p_drift = std::max(p_drift, std::abs((r.sigma1 + 2 * r.sigma3) / 3 - spec_.sigma3));
   // Residual: the mean q of the last 10 % of the records (meaningful after the post-peak stop).
   const std::size_t tail = std::max<std::size_t>(1, rec_.size() / 10);
   double res = 0;
@@ -265,6 +277,8 @@ nlohmann::json TriaxialLoading::results(const Simulation& sim) const {
   if (peak_index_ > 0) unb_mean /= double(peak_index_);
   const std::size_t intact = sim.bonds().intact_count();
   j["young_modulus"] = E;
+  if (spec_.path == TriaxialPath::LateralExtension || spec_.path == TriaxialPath::AxialExtension)
+    j["mean_stress_max_deviation"] = p_drift / spec_.sigma3;
   j["poisson_ratio"] = nu;
   j["elastic_fit_points"] = ea.size();
   j["peak_q"] = pk.q;
@@ -307,7 +321,7 @@ TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(triaxial_scene(s, spec));
   std::uint64_t cons = 0;
-  if (spec.path == TriaxialPath::Compression) cons = consolidate(sim, spec, s.shape);
+  if (spec.path != TriaxialPath::Uniaxial) cons = consolidate(sim, spec, s.shape);
   sim.set_reference();
   auto loading = std::make_unique<TriaxialLoading>(sim, spec, s.shape);
   TriaxialLoading* probe = loading.get();

@@ -25,7 +25,10 @@ namespace rl {
 
 class Simulation;
 
-enum class TriaxialPath { Compression, Uniaxial };
+// Compression: constant sigma_3, platens in. Uniaxial: no lateral wall. LateralExtension and
+// AxialExtension (ch. I Sect. 5.2): from a hydrostatic state sigma_3 = p0, platens in (out) while
+// the lateral target follows sigma_3 = (3 p0 - sigma_1) / 2, so that 2 d sigma_3 + d sigma_1 = 0.
+enum class TriaxialPath { Compression, Uniaxial, LateralExtension, AxialExtension };
 
 struct TriaxialSpec {
   TriaxialPath path = TriaxialPath::Compression;
@@ -77,6 +80,7 @@ private:
   TriaxialSpec spec_;
   SpecimenShape shape_;
   double h0_ = 0, r0_ = 0, v_platen_ = 0;
+  double dir_ = 1; // +1: the platens close (q > 0), -1: they open (axial extension, q < 0)
   std::vector<double> rho0_; // uniaxial: initial radial distance of the outer grains (or -1)
   std::size_t bonds0_ = 0, cracks0_ = 0;
   std::uint64_t steps_ = 0;

@@ -134,3 +134,27 @@ TEST(Triaxial, TensileShareFallsWithConfinement) {
     EXPECT_LT(hi, lo) << m;
   }
 }
+
+// Sect. 5.2: the extension paths from a hydrostatic 60 MPa keep the mean stress constant while
+// the deviator grows in the loading direction (q > 0 for lateral, q < 0 for axial extension).
+TEST(Triaxial, ExtensionPathsKeepTheMeanStress) {
+  double peak[2];
+  for (int k = 0; k < 2; ++k) {
+    TriaxialSpec t = table1("new_bond", 60e6);
+    t.path = k == 0 ? TriaxialPath::LateralExtension : TriaxialPath::AxialExtension;
+    t.max_strain = 0.015;
+    const auto o = run_triaxial(lab_test::small_cylinder(), t);
+    const auto& r = o.summary["triaxial"];
+    peak[k] = r.value("peak_q", 0.0);
+    std::printf(
+        "[ lab      ] %s: peak q %.1f MPa (sigma1 %.1f, sigma3 %.1f MPa), mean stress within "
+        "%.2f %%\n",
+        k == 0 ? "lateral extension" : "axial extension", peak[k] / 1e6,
+        r.value("peak_sigma1", 0.0) / 1e6, r.value("peak_sigma3", 0.0) / 1e6,
+        100 * r.value("mean_stress_max_deviation", 1.0));
+    EXPECT_LT(r.value("mean_stress_max_deviation", 1.0), 0.02);
+    EXPECT_TRUE(r.value("cracks_equal_intact_loss", false));
+  }
+  EXPECT_GT(peak[0], 0.0);
+  EXPECT_LT(peak[1], 0.0);
+}
