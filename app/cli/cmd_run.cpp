@@ -8,6 +8,9 @@
 #include "scenario/scenario.hpp"
 
 #include <CLI/CLI.hpp>
+#ifdef ROCKLAB_HAVE_RENDER
+#include "render/frame_renderer.hpp"
+#endif
 
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +25,7 @@ struct RunArgs {
   std::string scenario, out;
   int threads = 0;
   bool quiet = false;
+  std::string frames; // overrides [output] frames
 };
 
 void write_json(const std::string& path, const nlohmann::json& j) {
@@ -42,6 +46,28 @@ int run_command(const RunArgs& a) {
 
   Simulation sim(std::move(sc.scene));
   auto probes = make_probes(sc);
+  // Frames during the run: only when asked; otherwise no renderer exists and no VTK work is done.
+  const std::string frames = a.frames.empty() ? sc.frames : a.frames;
+#ifdef ROCKLAB_HAVE_RENDER
+  std::unique_ptr<render::FrameRenderer> renderer;
+  if (!frames.empty()) {
+    if (!(sc.run.snapshot_interval > 0))
+      throw std::runtime_error("--frames needs [output] snapshot_interval in the scenario");
+    render::FrameOptions fo;
+    fo.field = render::parse_field(frames);
+    fo.run_dir = a.out;
+    renderer = std::make_unique<render::FrameRenderer>(fo);
+    if (frames == "forces") sc.run.contact_snapshots = true;
+    sc.run.on_snapshot = [&](const std::string& vtu, std::size_t k) {
+      char name[64];
+      std::snprintf(name, sizeof name, "frames/%s_%06zu.png", frames.c_str(), k);
+      renderer->render_snapshot(vtu, (fs::path(a.out) / name).string());
+    };
+  }
+#else
+  if (!frames.empty())
+    throw std::runtime_error("frames were asked for but this rocklab was built without render/ (VTK + OSMesa)");
+#endif
   Progress bar(!a.quiet);
   sc.run.progress = [&](const Simulation& s, double f) {
     char st[96];
@@ -79,6 +105,8 @@ void register_run(CLI::App& app) {
   cmd->add_option("--out,-o", args->out, "Output directory (created if missing)")->required();
   cmd->add_option("--threads,-j", args->threads, "OpenMP threads (default: all cores)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress bar or report");
+  cmd->add_option("--frames", args->frames,
+                  "Render a PNG of this field per snapshot during the run (displacement|cracks|forces)");
   cmd->callback([args] {
     const int rc = run_command(*args);
     if (rc != 0) throw ExitCode{rc};

@@ -277,7 +277,11 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     s.run.history_interval = r.number("history_interval", 0);
     s.run.snapshot_interval = r.non_negative("snapshot_interval", 0);
     s.run.contact_snapshots = r.boolean("contacts", false);
+    s.frames = r.choice("frames", "", {"", "displacement", "cracks", "forces", "pressure"});
     r.finish();
+    if (!s.frames.empty() && !(s.run.snapshot_interval > 0))
+      r.fail_here("[output] frames needs a snapshot_interval (frames are drawn from the snapshots)");
+    if (s.frames == "forces") s.run.contact_snapshots = true;
   }
 
   std::map<std::string, int> mats;

@@ -29,6 +29,7 @@ struct Scenario {
   Scene scene;
   RunOptions run;
   std::vector<ProbeSpec> probes;
+  std::string frames; // [output] frames: render this field (displacement|cracks|forces) per snapshot
 };
 
 Scenario load_scenario(const std::string& path);

@@ -12,3 +12,6 @@ target_link_libraries(test_engine PRIVATE rocklab_engine rocklab_scenario GTest:
 target_compile_definitions(test_engine PRIVATE ROCKLAB_SAMPLES="${PROJECT_SOURCE_DIR}/samples"
                                                 ROCKLAB_BIN="$<TARGET_FILE:rocklab>")
 gtest_discover_tests(test_engine PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
+if(ROCKLAB_HAVE_RENDER)
+  target_compile_definitions(test_engine PRIVATE ROCKLAB_HAVE_RENDER=1)
+endif()

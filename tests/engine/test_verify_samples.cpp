@@ -121,3 +121,37 @@ TEST(Cli, BadScenarioExitsNonZeroBeforeAnyOutput) {
   std::string msg((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
   EXPECT_NE(msg.find("bad.toml:3: unknown key 'bogus'"), std::string::npos) << msg;
 }
+
+#ifdef ROCKLAB_HAVE_RENDER
+TEST(Cli, RunRendersFramesDuringTheRunWhenAsked) {
+  const fs::path out = fs::temp_directory_path() / "rocklab_cli_frames";
+  fs::remove_all(out);
+  const std::string cmd = std::string("env -u DISPLAY ") + ROCKLAB_BIN + " run " + ROCKLAB_SAMPLES +
+                          "/verify/impact_restitution.toml --out " + out.string() + " -q --frames displacement";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream f(out / "summary.json");
+  nlohmann::json s;
+  f >> s;
+  const int snapshots = s["outputs"]["snapshots"].get<int>();
+  ASSERT_GE(snapshots, 4);
+  for (int k = 0; k < snapshots; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/displacement_%06d.png", k);
+    ASSERT_TRUE(fs::exists(out / name)) << name;
+    std::ifstream png(out / name, std::ios::binary);
+    char sig[8] = {};
+    png.read(sig, 8);
+    EXPECT_EQ(std::string(sig + 1, 3), "PNG") << name;
+    EXPECT_GT(fs::file_size(out / name), 1000u) << name;
+  }
+}
+#endif
+
+TEST(Cli, NoFramesMeansNoRenderOutput) {
+  const fs::path out = fs::temp_directory_path() / "rocklab_cli_noframes";
+  fs::remove_all(out);
+  const std::string cmd = std::string(ROCKLAB_BIN) + " run " + ROCKLAB_SAMPLES +
+                          "/verify/impact_restitution.toml --out " + out.string() + " -q";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_FALSE(fs::exists(out / "frames"));
+}
