@@ -159,7 +159,7 @@ void register_bench(CLI::App& app) {
   cmd->add_flag("--quick", args->quick, "Short runs (under two minutes in all)");
   cmd->add_option(
       "--case", args->cases,
-      "Case name (repeatable): granular-dense-20k, granular-dense-5k, granular-dense-80k");
+      "Case name (repeatable): granular-dense-20k, granular-dense-5k, granular-dense-80k, bonded-20k");
   cmd->add_option("--out", args->out, "Where to write bench.json");
   cmd->add_option("--baseline", args->baseline, "A bench.json to compare with (flags drops > 10%)");
   cmd->add_option("--max-threads", args->max_threads, "Run with 1..N threads (default 2)");

@@ -56,13 +56,14 @@ inline void new_bond_broken(const BondKinematics& k, const BondParams& p, BondSt
   const double vn = dot(k.v_rel, k.n);
   const Vec3 vs = k.v_rel - k.n * vn;
   s.fn = -p.kn * k.gap;
-  Vec3 fs = rotate_shear_into_plane(s.fs, k.n, k.w_twist, k.dt) - vs * (p.ks * k.dt);
+  const Vec3 fs_old = rotate_shear_into_plane(s.fs, k.n, k.w_twist, k.dt);
+  Vec3 fs = fs_old - vs * (p.ks * k.dt);
   const double cap = new_bond_residual_shear(p, s.fn), f2 = norm2(fs);
   bool sliding = false;
   if (f2 > cap * cap) {
-    r.de_fric += p.ks > 0 ? (f2 - cap * cap) / (2 * p.ks) : 0;
     fs *= f2 > 0 ? cap / std::sqrt(f2) : 0.0;
     sliding = true;
+    r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt); // consistent with the ledger
   }
   s.fs = fs;
   const Vec3 fd = bond_dashpot(k, p, !sliding);

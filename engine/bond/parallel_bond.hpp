@@ -48,11 +48,12 @@ inline void parallel_bond_grain_contact(const BondKinematics& k, const BondParam
     return;
   }
   const double fn = -p.kn * k.gap;
-  fs = rotate_shear_into_plane(fs, k.n, k.w_twist, k.dt) - vs * (p.ks * k.dt);
+  const Vec3 fs_old = rotate_shear_into_plane(fs, k.n, k.w_twist, k.dt);
+  fs = fs_old - vs * (p.ks * k.dt);
   const double cap = p.tan_phi_r * fn, f2 = norm2(fs);
   if (f2 > cap * cap) {
-    r.de_fric += p.ks > 0 ? (f2 - cap * cap) / (2 * p.ks) : 0;
     fs *= f2 > 0 ? cap / std::sqrt(f2) : 0.0;
+    r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt); // consistent with the ledger
   }
   s.aux[0] = fs.x, s.aux[1] = fs.y, s.aux[2] = fs.z, s.aux[3] = fn;
   r.force += k.n * fn + fs;
