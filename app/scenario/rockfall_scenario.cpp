@@ -175,6 +175,8 @@ void read_bond(Table& t, RockfallSpec& r) {
   b.sigma_bar = t.positive("sigma_bar", 1.0e5);
   b.tau_bar = t.positive("tau_bar", 0.5e5);
   b.radius_multiplier = t.positive("radius_multiplier", 1.0);
+  // The grains' contact inside a bonded pair slips with the particles' friction (Table 3).
+  b.tan_phi_r = t.non_negative("friction", r.rock.friction);
   b.beta_n = t.non_negative("damping_normal", 0);
   b.beta_s = t.non_negative("damping_shear", 0);
   t.finish();

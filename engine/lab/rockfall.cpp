@@ -268,10 +268,9 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
   if (b.kind == RockfallBlockKind::Bonded) {
     const int pb = bond_model_index("parallel_bond");
     if (pb < 0) throw SceneError("rockfall: the parallel_bond model is not registered");
-    double rmin = 1e300;
-    for (const auto& m : b.spheres)
-      rmin = std::min(rmin, m.radius);
-    sim.bond_contacts(std::min(0.05 * rmin, 0.5 * sim.skin()), std::uint8_t(pb), 0);
+    // The packed fill grows spheres until they touch on a voxel grid (d_min / 5): neighbours are
+    // within a fraction of the skin, bonded force-free across their gap.
+    sim.bond_contacts(0.9 * sim.skin(), std::uint8_t(pb), 0);
   }
 
   RockfallProbeOptions po;
