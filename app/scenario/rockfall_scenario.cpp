@@ -216,6 +216,7 @@ void read_drop(Table& t, RockfallSpec& r) {
   r.max_impacts = int(t.integer("max_impacts", 0, 0));
   r.region_lengths = t.positive("region_lengths", 10);
   r.safety_factor = t.fraction("safety_factor", 0.3);
+  r.contact_steps = t.positive("contact_steps", r.contact_steps);
   r.threads = int(t.integer("threads", 0, 0));
   t.finish();
 }

@@ -54,7 +54,7 @@ struct RockfallSpec {
   double gravity = 9.81;      // m/s^2
   double safety_factor = 0.3; // of the critical time step
   double time_step = 0;       // s; 0: t_c / contact_steps (see below), at most the safety step
-  double contact_steps = 100; // steps per single-member bed contact t_c = pi sqrt(m / k_n^w)
+  double contact_steps = 200; // steps per single-member bed contact t_c = pi sqrt(m / k_n^w)
   int threads = 0;            // OpenMP threads; 0: runtime default
 };
 
