@@ -18,12 +18,15 @@ mkdir -p "$OUT"
 has() { $B --help | grep -q "^  $1 "; }
 
 $B run samples/demo/column_collapse.toml --out "$OUT/column"
-if has triaxial; then $B triaxial samples/triaxial/sandstone_reduced.toml --out "$OUT/triaxial"; fi
+if has triaxial; then $B triaxial samples/demo/triaxial_demo.toml --out "$OUT/triaxial"; fi
 if has reconstruct; then $B reconstruct samples/stones/low_res_AAA.ply --degree 15 --out "$OUT/stone"; fi
 if has render; then
   $B render "$OUT/column" --field displacement --video
   $B render "$OUT/column" --field forces --no-plots --no-export
-  if [ -d "$OUT/triaxial/snapshots" ]; then $B render "$OUT/triaxial" --field cracks; fi
+  if [ -d "$OUT/triaxial/snapshots" ]; then
+    $B render "$OUT/triaxial" --field cracks
+    $B render "$OUT/triaxial" --field displacement --no-plots --no-export
+  fi
 fi
 echo
 echo "demo outputs in $OUT:"

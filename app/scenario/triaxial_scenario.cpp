@@ -228,6 +228,7 @@ void read_test(Table& t, TriaxialScenario& s) {
   p.max_consolidation_steps =
       std::uint64_t(t.integer("max_consolidation_steps", long(p.max_consolidation_steps), 1));
   p.record_every = std::uint64_t(t.integer("record_every", long(p.record_every), 1));
+  p.snapshot_every = std::uint64_t(t.integer("snapshot_every", 0, 0));
   p.threads = int(t.integer("threads", 0, 0));
   s.specimen.threads = p.threads;
   t.finish();

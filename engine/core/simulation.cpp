@@ -126,6 +126,10 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
         throw SceneError("clumps: a member is not a clump particle");
   }
   clump_acc_.assign(scene_.clumps.size(), Vec3{});
+  clump_of_.assign(P.size(), -1);
+  for (std::size_t c = 0; c < scene_.clumps.size(); ++c)
+    for (std::uint32_t e = scene_.clumps.first[c]; e < scene_.clumps.first[c + 1]; ++e)
+      clump_of_[scene_.clumps.members[e]] = std::int32_t(c);
   acc_prev_.assign(P.size(), Vec3{});
   alpha_prev_.assign(P.size(), Vec3{});
   wall_contacts_.resize(scene_.walls.size());
@@ -249,12 +253,21 @@ void Simulation::rebuild() {
   next.fn.assign(np, 0.0);
   next.touching.assign(np, 0);
   next.bonded.assign(np, 0);
+  if (scene_.clumps.size() > 0) {
+    // Members of one rigid clump overlap by design and never interact.
+#pragma omp parallel for schedule(static) if (np > 8192)
+    for (std::size_t p = 0; p < np; ++p) {
+      const std::int32_t c = clump_of_[next.i[p]];
+      next.bonded[p] = c >= 0 && c == clump_of_[next.j[p]];
+    }
+  }
   if (!scene_.bonds.i.empty()) {
     if (!bonds_indexed_) index_bonds();
 #pragma omp parallel for schedule(static) if (np > 8192)
     for (std::size_t p = 0; p < np; ++p) {
       const std::uint64_t key = std::uint64_t(next.i[p]) << 32 | next.j[p];
-      next.bonded[p] = std::binary_search(bond_keys_.begin(), bond_keys_.end(), key);
+      next.bonded[p] =
+          next.bonded[p] || std::binary_search(bond_keys_.begin(), bond_keys_.end(), key);
     }
   }
   const ContactList& old = contacts_;

@@ -128,9 +128,10 @@ private:
   std::vector<Crack> cracks_;
   std::vector<Vec3> pos_at_build_;
   std::vector<Vec3> acc_prev_,
-      alpha_prev_;                 // accelerations of the last step (dashpot velocity estimate)
-  std::vector<Vec3> clump_acc_;    // clumps: acceleration of the last step
-  std::vector<double> wall_shift_; // wall motion since the last build
+      alpha_prev_;                     // accelerations of the last step (dashpot velocity estimate)
+  std::vector<Vec3> clump_acc_;        // clumps: acceleration of the last step
+  std::vector<std::int32_t> clump_of_; // per particle: its clump, or -1
+  std::vector<double> wall_shift_;     // wall motion since the last build
   double skin_ = 0;
   double dt_ = 0, dt_critical_ = 0, dt_critical_now_ = 0;
   double time_ = 0;

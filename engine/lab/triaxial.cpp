@@ -337,6 +337,7 @@ TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
     RunOptions opt;
     opt.max_steps = max_steps;
     opt.history_interval = double(spec.record_every) * sim.dt();
+    opt.snapshot_interval = double(spec.snapshot_every) * sim.dt(); // displacement since loading began
     opt.out_dir = out_dir;
     const RunOutcome o = run(sim, probes, opt);
     out.summary = summary(sim, probes, o);

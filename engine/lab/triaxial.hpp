@@ -49,6 +49,7 @@ struct TriaxialSpec {
   double consolidation_tolerance = 0.02; // relative wall-stress error to start loading
   std::uint64_t max_consolidation_steps = 30000;
   std::uint64_t record_every = 50; // steps between records (E, nu, V_n, peak tracking)
+  std::uint64_t snapshot_every = 0; // steps between particle snapshots (0: none) for pictures
   int threads = 0;
 };
 

@@ -100,3 +100,17 @@ TEST(Clumps, TiltedRodStartsSpinningAtImpactAndLedgerCloses) {
   const double ke_in = 0.5 * m * 1.0;
   EXPECT_LT(dev, 5e-3 * ke_in);
 }
+
+TEST(Clumps, MembersOfOneClumpDoNotTouchEachOther) {
+  Scene s = base();
+  s.options.gravity = {};
+  // Two members overlapping by half a radius: a rigid body, not a contact.
+  add_clump(s, {{{-0.0075, 0, 0}, 0.01}, {{0.0075, 0, 0}, 0.01}}, 0.02, {1e-6, 2e-6, 2e-6}, {},
+            Quat{}, 0);
+  s.options.time_step = 1e-5;
+  Simulation sim(std::move(s));
+  sim.run_steps(100);
+  EXPECT_EQ(sim.touching_contacts(), 0u);
+  EXPECT_EQ(norm(sim.clump_velocity(0)), 0.0);
+  EXPECT_EQ(sim.ledger().strain, 0.0);
+}
