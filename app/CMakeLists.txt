@@ -46,4 +46,5 @@ endif()
 
 if(ROCKLAB_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
   add_subdirectory(gui)
+  set(ROCKLAB_HAVE_GUI ${ROCKLAB_HAVE_GUI} PARENT_SCOPE) # for the top-level summary line
 endif()
