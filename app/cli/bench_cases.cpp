@@ -14,7 +14,7 @@ BenchCase granular_dense(std::size_t n, bool quick) {
   b.name = "granular-dense-" + std::to_string(n / 1000) + "k";
   b.description =
       std::to_string(n) +
-      " frictional spheres, FCC pack (coordination ~6), linear contacts, box walls, gravity";
+      " frictional spheres, confined compressed cubic pack (coordination 6), linear contacts, box walls, gravity";
   Scene& s = b.scene;
   Material m;
   m.name = "grain";
@@ -22,39 +22,36 @@ BenchCase granular_dense(std::size_t n, bool quick) {
   m.kn = 1e7;
   m.ks = 5e6;
   m.friction = 0.5;
+  m.damping_normal = 0.05;
   s.materials.push_back(m);
   s.options.safety_factor = 0.3;
-  // FCC lattice: 4 sites per cubic cell of edge a; nearest neighbours at a / sqrt(2) = 2 r.
-  // Radii scatter by +-0.05%, so about half of the 12 lattice neighbours touch (coordination
-  // ~6, as in a dense random pack) with overlaps small enough for a pack at rest.
-  const double r = 1e-3;
-  const double a = 2 * r * std::sqrt(2.0);
-  const long cells = long(std::ceil(std::cbrt(double(n) / 4.0)));
+  // A confined, compressed simple-cubic pack: every lattice neighbour overlaps by ~1e-4 of the
+  // diameter (radii scattered by +-2e-5, less than the overlap, so every contact stays closed):
+  // coordination 6 inside, as in a dense random pack, the pack at rest under gravity.
+  const double r = 1e-3, eps = 1e-4;
+  const double d = 2 * r * (1 - eps);
+  const long side = long(std::ceil(std::cbrt(double(n))));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-1, 1);
-  const double off[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
   s.particles.reserve(n);
-  for (long z = 0; z < cells && s.particles.size() < n; ++z)
-    for (long y = 0; y < cells && s.particles.size() < n; ++y)
-      for (long x = 0; x < cells && s.particles.size() < n; ++x)
-        for (int k = 0; k < 4 && s.particles.size() < n; ++k) {
-          const Vec3 p{(x + off[k][0]) * a + r, (y + off[k][1]) * a + r, (z + off[k][2]) * a + r};
-          const double rad = r * (1 + 5e-4 * U(rng));
-          s.particles.add(p, rad, m.density, 0, 3, {1e-4 * U(rng), 1e-4 * U(rng), 1e-4 * U(rng)});
-        }
-  const double L = cells * a + r;
+  for (long z = 0; z < side && s.particles.size() < n; ++z)
+    for (long y = 0; y < side && s.particles.size() < n; ++y)
+      for (long x = 0; x < side && s.particles.size() < n; ++x)
+        s.particles.add({x * d + r, y * d + r, z * d + r}, r * (1 + 2e-5 * U(rng)), m.density, 0, 3);
+  const double L = (side - 1) * d + 2 * r; // extent of the pack
   for (int ax = 0; ax < 3; ++ax)
-    for (int side = 0; side < 2; ++side) {
+    for (int hi = 0; hi < 2; ++hi) {
       Wall w;
-      w.name = std::string("box_") + "xyz"[ax] + (side ? "max" : "min");
+      w.name = std::string("box_") + "xyz"[ax] + (hi ? "max" : "min");
       w.point = {};
-      if (side) w.point[ax] = L + r;
+      w.point[ax] = hi ? L - eps * r : eps * r; // the outer grains touch the walls too
       w.normal = {};
-      w.normal[ax] = side ? -1 : 1;
-      w.area = (L + r) * (L + r);
-      w.contact.kn = 2e7;
-      w.contact.ks = 1e7;
+      w.normal[ax] = hi ? -1 : 1;
+      w.area = L * L;
+      w.contact.kn = 1e7;
+      w.contact.ks = 5e6;
       w.contact.mu = 0.5;
+      w.contact.beta_n = 0.05;
       s.walls.push_back(w);
     }
   b.warmup_steps = quick ? 50 : 200;
@@ -63,14 +60,14 @@ BenchCase granular_dense(std::size_t n, bool quick) {
 }
 
 BenchCase bonded(std::size_t n, bool quick) {
-  // The dense FCC pack of granular_dense with every lattice neighbour pair bonded by the new bond
+  // The dense cubic pack of granular_dense with every lattice neighbour pair bonded by the new bond
   // model (ch. I, Table 1 frictions, strengths scaled to the 1 mm grains), compressed by the top
   // wall: the bond stage dominates, as in a triaxial test.
   BenchCase b = granular_dense(n, quick);
   b.name = "bonded-" + std::to_string(n / 1000) + "k";
   b.description =
       std::to_string(n) +
-      " spheres, FCC pack, all lattice neighbours bonded (new_bond), top wall compressing";
+      " spheres, cubic pack, all lattice neighbours bonded (new_bond), top wall compressing";
   Scene& s = b.scene;
   s.options.gravity = {};
   s.options.local_damping = 0.7;

@@ -14,9 +14,9 @@ struct BenchCase {
   std::uint64_t warmup_steps = 0, steps = 0;
 };
 
-// granular-dense-20k: 20,000 frictional spheres on a face-centred cubic lattice, radii scattered
-// so that about half of the neighbours touch, in a box under gravity: a dense linear-contact
-// network at rest.
+// granular-dense-20k: 20,000 frictional spheres in a confined, compressed simple-cubic pack (every
+// lattice neighbour touching: coordination 6), linear contacts, six box walls, gravity: a dense
+// contact network at rest.
 BenchCase granular_dense(std::size_t n, bool quick);
 
 // bonded-20k: the same pack with every lattice neighbour pair bonded (new bond model, about six
