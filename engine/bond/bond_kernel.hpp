@@ -42,10 +42,12 @@ inline void bonded_spring(const BondKinematics& k, const BondParams& p, BondStat
   r.e_strain = 0.5 * s.fn * s.fn / p.kn + (p.ks > 0 ? 0.5 * norm2(s.fs) / p.ks : 0);
 }
 
-// Broken bond: a frictional linear contact (friction tan_phi_r, no tension). Separated pairs
-// carry nothing.
-inline void broken_frictional(const BondKinematics& k, const BondParams& p, BondState& s,
-                              BondResult& r) {
+// Broken bond: a frictional linear contact (no tension) whose shear is capped by cap(F_n) — the
+// single residual friction tan_phi_r by default, a model's own residual envelope otherwise.
+// Separated pairs carry nothing.
+template <class Cap>
+inline void broken_frictional_with(const BondKinematics& k, const BondParams& p, BondState& s,
+                                   BondResult& r, Cap&& cap_of) {
   r.intact_after = false;
   if (k.gap >= 0) {
     if (p.ks > 0) r.de_fric += 0.5 * norm2(s.fs) / p.ks; // shear energy left at separation
@@ -61,7 +63,7 @@ inline void broken_frictional(const BondKinematics& k, const BondParams& p, Bond
   s.fn = -p.kn * k.gap;
   const Vec3 fs_old = rotate_shear_into_plane(s.fs, k.n, k.w_twist, k.dt);
   Vec3 fs = fs_old - vs * (p.ks * k.dt);
-  const double cap = p.tan_phi_r * s.fn, f2 = norm2(fs);
+  const double cap = cap_of(s.fn), f2 = norm2(fs);
   bool sliding = false;
   if (f2 > cap * cap) {
     fs *= cap / std::sqrt(f2);
@@ -74,6 +76,11 @@ inline void broken_frictional(const BondKinematics& k, const BondParams& p, Bond
   s.damp = fd;
   r.force = k.n * s.fn + fs + fd;
   r.e_strain = 0.5 * s.fn * s.fn / p.kn + (p.ks > 0 ? 0.5 * norm2(fs) / p.ks : 0);
+}
+
+inline void broken_frictional(const BondKinematics& k, const BondParams& p, BondState& s,
+                              BondResult& r) {
+  broken_frictional_with(k, p, s, r, [&p](double fn) { return p.tan_phi_r * fn; });
 }
 
 // The bond has just failed (r.broke set): it becomes a broken contact at once; the strain energy

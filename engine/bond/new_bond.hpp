@@ -39,38 +39,10 @@ inline double new_bond_residual_shear(const BondParams& p, double fn) {
                          : p.phi_ncr * (p.tan_phi1 - p.tan_phi2) + fn * p.tan_phi2;
 }
 
-// Broken pair: linear contact in compression only, shear capped by the residual envelope.
-// (bond_kernel's broken_frictional caps with the single tan_phi_r; Eq. 5 needs the envelope.)
+// Broken pair: linear contact in compression only, shear capped by the residual envelope (Eq. 5).
 inline void new_bond_broken(const BondKinematics& k, const BondParams& p, BondState& s,
                             BondResult& r) {
-  r.intact_after = false;
-  if (k.gap >= 0) { // separated: carries nothing; the stored shear energy is lost
-    if (p.ks > 0) r.de_fric += 0.5 * norm2(s.fs) / p.ks;
-    r.de_visc += -0.5 * dot(s.damp, k.v_rel) * k.dt;
-    s.fn = 0;
-    s.fs = s.damp = Vec3{};
-    r.force = Vec3{};
-    r.e_strain = 0;
-    return;
-  }
-  const double vn = dot(k.v_rel, k.n);
-  const Vec3 vs = k.v_rel - k.n * vn;
-  s.fn = -p.kn * k.gap;
-  const Vec3 fs_old = rotate_shear_into_plane(s.fs, k.n, k.w_twist, k.dt);
-  Vec3 fs = fs_old - vs * (p.ks * k.dt);
-  const double cap = new_bond_residual_shear(p, s.fn), f2 = norm2(fs);
-  bool sliding = false;
-  if (f2 > cap * cap) {
-    fs *= f2 > 0 ? cap / std::sqrt(f2) : 0.0;
-    sliding = true;
-    r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt); // consistent with the ledger
-  }
-  s.fs = fs;
-  const Vec3 fd = bond_dashpot(k, p, !sliding);
-  r.de_visc += -0.5 * dot(s.damp + fd, k.v_rel) * k.dt;
-  s.damp = fd;
-  r.force = k.n * s.fn + fs + fd;
-  r.e_strain = 0.5 * s.fn * s.fn / p.kn + (p.ks > 0 ? 0.5 * norm2(fs) / p.ks : 0);
+  broken_frictional_with(k, p, s, r, [&p](double fn) { return new_bond_residual_shear(p, fn); });
 }
 
 struct NewBond {
