@@ -30,6 +30,15 @@ struct Timer {
   ~Timer() { sink += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 };
 
+// Local non-viscous damping (PFC): F_d = -alpha |F| sign(v), per component, against the
+// unbalanced force F.
+Vec3 local_damping_force(double alpha, const Vec3& f, const Vec3& v) {
+  Vec3 d;
+  for (int a = 0; a < 3; ++a)
+    d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
+  return d;
+}
+
 std::string fmt_g(double v) {
   std::ostringstream o;
   o.precision(4);
@@ -389,16 +398,8 @@ void Simulation::contact_stage() {
       k.m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
       k.dt = dt;
       const ContactParams cp = params(P.material[i], P.material[j]);
-      k.v_rel_now = k.v_rel;
-      if (cp.beta_n > 0 || cp.beta_s > 0) {
-        // Dashpots see the velocity at this step's time, v(t) ~ v(t - dt/2) + a(t - dt) dt/2,
-        // which makes the damped response second order in dt (the half-step velocity alone
-        // makes the restitution error first order).
-        const double h = 0.5 * dt;
-        const Vec3 wi = P.omega[i] + alpha_prev_[i] * h, wj = P.omega[j] + alpha_prev_[j] * h;
-        k.v_rel_now = (P.vel[j] + acc_prev_[j] * h - cross(wj, k.n * lj)) -
-                      (P.vel[i] + acc_prev_[i] * h + cross(wi, k.n * li));
-      }
+      k.v_rel_now =
+          cp.beta_n > 0 || cp.beta_s > 0 ? relative_velocity_now(i, j, k.n, li, lj) : k.v_rel;
       ContactResult r;
       dispatch_contact(cp.model, k, cp, h, r);
       C.touching[p] = 1;
@@ -546,12 +547,7 @@ void Simulation::integrate_stage() {
 
   // Local non-viscous damping (PFC): F_d = -alpha |F| sign(v), per component, against the
   // unbalanced force; it dissipates F_d . v over the step.
-  auto damp = [alpha](const Vec3& f, const Vec3& v) {
-    Vec3 d;
-    for (int a = 0; a < 3; ++a)
-      d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
-    return d;
-  };
+  auto damp = [alpha](const Vec3& f, const Vec3& v) { return local_damping_force(alpha, f, v); };
 
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
@@ -726,6 +722,18 @@ std::size_t Simulation::touching_contacts() const {
   return c;
 }
 
+// Dashpots see the relative velocity at this step's time, v(t) ~ v(t - dt/2) + a(t - dt) dt/2 at
+// the contact point (i's lever li along n, j's lj against it): this makes the damped response
+// second order in dt (the half-step velocity alone makes the restitution error first order).
+Vec3 Simulation::relative_velocity_now(std::uint32_t i, std::uint32_t j, const Vec3& n, double li,
+                                       double lj) const {
+  const auto& P = scene_.particles;
+  const double h = 0.5 * dt_;
+  const Vec3 wi = P.omega[i] + alpha_prev_[i] * h, wj = P.omega[j] + alpha_prev_[j] * h;
+  return (P.vel[j] + acc_prev_[j] * h - cross(wj, n * lj)) -
+         (P.vel[i] + acc_prev_[i] * h + cross(wi, n * li));
+}
+
 Vec3 Simulation::clump_velocity(std::size_t c) const {
   const Clumps& K = scene_.clumps;
   return started_ ? K.vel[c] - clump_acc_[c] * (0.5 * dt_) : K.vel[c];
@@ -747,12 +755,7 @@ void Simulation::clump_stage() {
   const double dt = dt_, alpha = scene_.options.local_damping;
   const Vec3 g = scene_.options.gravity;
   const bool first = step_ == 0; // v(0) -> v(-dt/2), as for particles
-  auto damp = [alpha](const Vec3& f, const Vec3& v) {
-    Vec3 d;
-    for (int a = 0; a < 3; ++a)
-      d[a] = v[a] == 0 ? 0 : -alpha * std::abs(f[a]) * (v[a] > 0 ? 1 : -1);
-    return d;
-  };
+  auto damp = [alpha](const Vec3& f, const Vec3& v) { return local_damping_force(alpha, f, v); };
   double disp2 = max_disp2_, local = 0;
   for (std::size_t c = 0; c < K.size(); ++c) {
     Vec3 F = g * K.mass[c], T{};
@@ -911,13 +914,8 @@ void Simulation::bond_stage() {
       k.m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
       k.dt = dt;
       const BondParams& g = scene_.bond_groups[B.group[q]];
-      k.v_rel_now = k.v_rel;
-      if (g.beta_n > 0 || g.beta_s > 0) {
-        const double h = 0.5 * dt;
-        const Vec3 wi = P.omega[i] + alpha_prev_[i] * h, wj = P.omega[j] + alpha_prev_[j] * h;
-        k.v_rel_now = (P.vel[j] + acc_prev_[j] * h - cross(wj, k.n * lj)) -
-                      (P.vel[i] + acc_prev_[i] * h + cross(wi, k.n * li));
-      }
+      k.v_rel_now =
+          g.beta_n > 0 || g.beta_s > 0 ? relative_velocity_now(i, j, k.n, li, lj) : k.v_rel;
       BondResult r;
       const bool intact = B.intact[q];
       dispatch_bond(B.model[q], k, g, B.state[q], intact, r);

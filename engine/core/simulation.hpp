@@ -110,6 +110,8 @@ private:
   void bond_stage();
   void clump_stage();
   void index_bonds();
+  Vec3 relative_velocity_now(std::uint32_t i, std::uint32_t j, const Vec3& n, double li,
+                             double lj) const;
   void integrate_stage();
   void move_walls();
   void compute_critical_dt(bool initial);
