@@ -4,6 +4,7 @@ add_library(rocklab_engine STATIC
   core/material.cpp
   core/simulation.cpp
   boundary/wall.cpp
+  boundary/mesh_wall.cpp
   body/clumps.cpp
   body/clump_builder.cpp
   search/neighbour_list.cpp
@@ -16,6 +17,7 @@ add_library(rocklab_engine STATIC
   lab/lab_walls.cpp
   lab/specimen.cpp
   lab/triaxial.cpp
+  lab/cube_triaxial.cpp
 )
 # The rockfall lab (added while it is being written: only when its files are there).
 foreach(src lab/rockfall.cpp lab/rockfall_probe.cpp)

@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "core/simulation.hpp"
 #include "lab/calibration.hpp"
+#include "lab/cube_triaxial.hpp"
 #include "lab/equilibrium.hpp"
 #include "lab/lab_walls.hpp"
 #include "lab/run.hpp"
@@ -70,28 +71,57 @@ Scene triaxial_scene(const Specimen& s, const TriaxialSpec& spec) {
   return sc;
 }
 
-namespace {
+namespace triaxial_lab {
+
 double servo_error(const std::vector<Wall>& walls, double target) {
   double e = 0;
   for (const auto& w : walls)
     e = std::max(e, std::abs(w.stress() - target) / target);
   return e;
 }
+
 double min_radius(const Simulation& sim) {
   const auto& r = sim.particles().radius;
   return *std::min_element(r.begin(), r.end());
 }
-} // namespace
+
+void servo_to(Wall& w, double target, const Simulation& sim) {
+  w.servo.enabled = true;
+  w.servo.target_stress = target;
+  w.servo.max_velocity = 1e-4 * min_radius(sim) / sim.dt();
+  w.servo.alpha = 0.2;
+}
+
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = double(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
+  const double d = n * sxx - sx * sx;
+  return d != 0 ? (n * sxy - sx * sy) / d : 0;
+}
+
+void count_cracks(const Simulation& sim, std::size_t from, std::size_t& tensile,
+                  std::size_t& shear) {
+  for (std::size_t k = from; k < sim.cracks().size(); ++k)
+    (sim.cracks()[k].mode == BreakMode::Tensile ? tensile : shear) += 1;
+}
+
+void PeakStop::update(double d, double e, std::size_t k, const TriaxialSpec& spec) {
+  if (d > q) q = d, eps = e, index = k;
+  const bool past = e > eps + spec.post_peak_strain && d < spec.stop_fraction * q;
+  stop = past || e > spec.max_strain;
+}
+
+} // namespace triaxial_lab
+
+using triaxial_lab::min_radius;
+using triaxial_lab::servo_error;
 
 std::uint64_t consolidate(Simulation& sim, const TriaxialSpec& spec, SpecimenShape shape) {
   auto& W = sim.walls();
-  const double vmax = 1e-4 * min_radius(sim) / sim.dt();
-  for (auto& w : W) {
-    w.servo.enabled = true;
-    w.servo.target_stress = spec.sigma3;
-    w.servo.max_velocity = vmax;
-    w.servo.alpha = 0.2;
-  }
+  for (auto& w : W)
+    triaxial_lab::servo_to(w, spec.sigma3, sim);
   std::uint64_t k = 0;
   for (; k < spec.max_consolidation_steps; ++k) {
     refresh_stress_areas(W, shape);
@@ -116,7 +146,11 @@ std::uint64_t consolidate(Simulation& sim, const TriaxialSpec& spec, SpecimenSha
 TriaxialLoading::TriaxialLoading(Simulation& sim, const TriaxialSpec& spec, SpecimenShape shape)
     : sim_(sim), spec_(spec), shape_(shape) {
   if (shape != SpecimenShape::Cylinder)
-    throw SceneError("triaxial: the loading stage drives cylinder specimens only");
+    throw SceneError("triaxial: TriaxialLoading drives cylinder specimens (cuboids: "
+                     "CubeTriaxialLoading)");
+  if (spec.path == TriaxialPath::TrueTriaxial)
+    throw SceneError("triaxial: the true triaxial path needs a cuboid specimen (shape = "
+                     "\"cuboid\")");
 }
 
 void TriaxialLoading::on_start(const Simulation&) {
@@ -133,10 +167,7 @@ void TriaxialLoading::on_start(const Simulation&) {
   W[kTop].velocity = W[kTop].normal * (dir_ * v_platen_);
   Wall& lat = W[kLateral];
   if (spec_.path != TriaxialPath::Uniaxial) {
-    lat.servo.enabled = true;
-    lat.servo.target_stress = spec_.sigma3;
-    lat.servo.max_velocity = 1e-4 * min_radius(sim_) / sim_.dt();
-    lat.servo.alpha = 0.2;
+    triaxial_lab::servo_to(lat, spec_.sigma3, sim_);
   } else { // uniaxial: no lateral wall (moved well away), lateral strain from the outer grains
     lat.servo.enabled = false;
     lat.radial_velocity = 0;
@@ -155,6 +186,7 @@ void TriaxialLoading::on_start(const Simulation&) {
   bonds0_ = sim_.bonds().intact_count();
   cracks0_ = sim_.cracks().size();
   rec_.clear();
+  peak_ = {};
   rec_.push_back(measure());
 }
 
@@ -180,10 +212,11 @@ TriaxialRecord TriaxialLoading::measure() const {
     r.sigma3 = 0;
   }
   r.eps_v = r.eps_a + 2 * r.eps_l;
+  r.eps_2 = r.eps_l;
   r.sigma1 = 0.5 * (W[kBottom].stress() + W[kTop].stress());
+  r.sigma2 = r.sigma3;
   r.q = r.sigma1 - r.sigma3;
-  for (std::size_t k = cracks0_; k < sim_.cracks().size(); ++k)
-    (sim_.cracks()[k].mode == BreakMode::Tensile ? r.tensile : r.shear) += 1;
+  triaxial_lab::count_cracks(sim_, cracks0_, r.tensile, r.shear);
   r.unbalanced = unbalanced_force_ratio(sim_);
   return r;
 }
@@ -201,10 +234,7 @@ void TriaxialLoading::on_step(const Simulation&) {
   const TriaxialRecord r = measure();
   rec_.push_back(r);
   // Peak and stop on the deviator in the loading direction (q < 0 in axial extension).
-  const double d = dir_ * r.q, e = dir_ * r.eps_a;
-  if (d > peak_q_) peak_q_ = d, peak_eps_ = e, peak_index_ = rec_.size() - 1;
-  const bool past = e > peak_eps_ + spec_.post_peak_strain && d < spec_.stop_fraction * peak_q_;
-  stop_ = past || e > spec_.max_strain;
+  peak_.update(dir_ * r.q, dir_ * r.eps_a, rec_.size() - 1, spec_);
 }
 
 void TriaxialLoading::columns(std::vector<std::string>& c) const {
@@ -220,21 +250,10 @@ void TriaxialLoading::values(const Simulation&, std::vector<double>& v) const {
     v.push_back(x);
 }
 
-namespace {
-// Least-squares slope of y over x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = double(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k)
-    sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
-  const double d = n * sxx - sx * sx;
-  return d != 0 ? (n * sxy - sx * sy) / d : 0;
-}
-} // namespace
-
 nlohmann::json TriaxialLoading::results(const Simulation& sim) const {
   nlohmann::json j;
-  const char* paths[] = {"compression", "uniaxial", "lateral_extension", "axial_extension"};
+  const char* paths[] = {"compression", "uniaxial", "lateral_extension", "axial_extension",
+                         "true_triaxial"};
   j["path"] = paths[int(spec_.path)];
   j["model"] = spec_.model;
   j["sigma3_target"] = spec_.sigma3;
@@ -242,45 +261,57 @@ nlohmann::json TriaxialLoading::results(const Simulation& sim) const {
   if (rec_.size() < 3) return j;
   // Elastic part: pre-peak records with q between 10 % and 50 % of the peak.
   std::vector<double> ea, q, el;
-  for (std::size_t k = 0; k <= peak_index_; ++k)
-    if (dir_ * rec_[k].q >= 0.1 * peak_q_ && dir_ * rec_[k].q <= 0.5 * peak_q_)
+  for (std::size_t k = 0; k <= peak_.index; ++k)
+    if (dir_ * rec_[k].q >= 0.1 * peak_.q && dir_ * rec_[k].q <= 0.5 * peak_.q)
       ea.push_back(rec_[k].eps_a), q.push_back(rec_[k].q), el.push_back(rec_[k].eps_l);
-  const double E = ea.size() >= 3 ? slope(ea, q) : 0;
-  const double nu = ea.size() >= 3 ? -slope(ea, el) : 0;
-  const TriaxialRecord& pk = rec_[peak_index_];
-  const TriaxialRecord& last = rec_.back();
-  const bool post_peak = stop_ && dir_ * last.eps_a <= spec_.max_strain;
+  j["young_modulus"] = ea.size() >= 3 ? triaxial_lab::slope(ea, q) : 0;
+  j["poisson_ratio"] = ea.size() >= 3 ? -triaxial_lab::slope(ea, el) : 0;
+  j["elastic_fit_points"] = ea.size();
+  triaxial_lab::common_results(j, sim, spec_, rec_, peak_, dir_, bonds0_, v_platen_, h0_, steps_,
+                               spec_.sigma3);
+  if (spec_.path != TriaxialPath::LateralExtension && spec_.path != TriaxialPath::AxialExtension)
+    j.erase("mean_stress_max_deviation");
+  j["specimen_height0"] = h0_;
+  j["specimen_radius0"] = r0_;
+  return j;
+}
+
+namespace triaxial_lab {
+
+void common_results(nlohmann::json& j, const Simulation& sim, const TriaxialSpec& spec,
+                    const std::vector<TriaxialRecord>& rec, const PeakStop& peak, double dir,
+                    std::size_t bonds0, double v_platen, double h0, std::uint64_t steps,
+                    double p0) {
+  const TriaxialRecord& pk = rec[peak.index];
+  const TriaxialRecord& last = rec.back();
+  const bool post_peak = peak.stop && dir * last.eps_a <= spec.max_strain;
   // Mean stress drift over the loading (the extension paths keep it constant).
   double p_drift = 0;
-  for (const auto& r : rec_)
-    p_drift = std::max(p_drift, std::abs((r.sigma1 + 2 * r.sigma3) / 3 - spec_.sigma3));
+  for (const auto& r : rec)
+    p_drift = std::max(p_drift, std::abs((r.sigma1 + r.sigma2 + r.sigma3) / 3 - p0));
   // Residual: the mean q of the last 10 % of the records (meaningful after the post-peak stop).
-  const std::size_t tail = std::max<std::size_t>(1, rec_.size() / 10);
+  const std::size_t tail = std::max<std::size_t>(1, rec.size() / 10);
   double res = 0;
-  for (std::size_t k = rec_.size() - tail; k < rec_.size(); ++k)
-    res += rec_[k].q;
+  for (std::size_t k = rec.size() - tail; k < rec.size(); ++k)
+    res += rec[k].q;
   res /= double(tail);
   // Eq. 8: V_n = (CN(eps + d eps) - CN(eps)) / CN_* with CN_* the cracks of the whole loading.
   const double cn_total = double(last.tensile + last.shear);
   nlohmann::json vn = nlohmann::json::array();
   double vn_max = 0, vn_max_eps = 0;
-  for (std::size_t k = 1; k < rec_.size(); ++k) {
+  for (std::size_t k = 1; k < rec.size(); ++k) {
     const double d =
-        double(rec_[k].tensile + rec_[k].shear) - double(rec_[k - 1].tensile + rec_[k - 1].shear);
+        double(rec[k].tensile + rec[k].shear) - double(rec[k - 1].tensile + rec[k - 1].shear);
     const double v = cn_total > 0 ? d / cn_total : 0;
-    vn.push_back({rec_[k].eps_a, v});
-    if (v > vn_max) vn_max = v, vn_max_eps = rec_[k].eps_a;
+    vn.push_back({rec[k].eps_a, v});
+    if (v > vn_max) vn_max = v, vn_max_eps = rec[k].eps_a;
   }
   double unb_mean = 0, unb_max = 0;
-  for (std::size_t k = 1; k <= peak_index_; ++k)
-    unb_mean += rec_[k].unbalanced, unb_max = std::max(unb_max, rec_[k].unbalanced);
-  if (peak_index_ > 0) unb_mean /= double(peak_index_);
+  for (std::size_t k = 1; k <= peak.index; ++k)
+    unb_mean += rec[k].unbalanced, unb_max = std::max(unb_max, rec[k].unbalanced);
+  if (peak.index > 0) unb_mean /= double(peak.index);
   const std::size_t intact = sim.bonds().intact_count();
-  j["young_modulus"] = E;
-  if (spec_.path == TriaxialPath::LateralExtension || spec_.path == TriaxialPath::AxialExtension)
-    j["mean_stress_max_deviation"] = p_drift / spec_.sigma3;
-  j["poisson_ratio"] = nu;
-  j["elastic_fit_points"] = ea.size();
+  j["mean_stress_max_deviation"] = p_drift / p0;
   j["peak_q"] = pk.q;
   j["peak_sigma1"] = pk.sigma1;
   j["peak_sigma3"] = pk.sigma3;
@@ -289,42 +320,34 @@ nlohmann::json TriaxialLoading::results(const Simulation& sim) const {
   j["reached_post_peak"] = post_peak;
   j["residual_q"] = res;
   j["final_axial_strain"] = last.eps_a;
-  j["bonds_initial"] = bonds0_;
+  j["bonds_initial"] = bonds0;
   j["bonds_intact"] = intact;
   j["cracks"] = {{"tensile", last.tensile},
                  {"shear", last.shear},
                  {"tensile_at_peak", pk.tensile},
                  {"shear_at_peak", pk.shear},
                  {"tensile_share", cn_total > 0 ? double(last.tensile) / cn_total : 0.0}};
-  j["cracks_equal_intact_loss"] = last.tensile + last.shear == bonds0_ - intact;
+  j["cracks_equal_intact_loss"] = last.tensile + last.shear == bonds0 - intact;
   j["breakage_rate"] = {
       {"max", vn_max},
       {"axial_strain_at_max", vn_max_eps},
-      {"record_strain_interval", rec_.size() > 1 ? rec_[1].eps_a - rec_[0].eps_a : 0.0},
+      {"record_strain_interval", rec.size() > 1 ? rec[1].eps_a - rec[0].eps_a : 0.0},
       {"series", vn}};
   j["loading"] = {{"time_step", sim.dt()},
-                  {"axial_strain_per_step", 2 * v_platen_ * sim.dt() / h0_},
-                  {"axial_strain_rate", 2 * v_platen_ / h0_},
-                  {"platen_velocity", v_platen_},
-                  {"mass_scale", spec_.mass_scale},
-                  {"local_damping", spec_.local_damping},
+                  {"axial_strain_per_step", 2 * v_platen * sim.dt() / h0},
+                  {"axial_strain_rate", 2 * v_platen / h0},
+                  {"platen_velocity", v_platen},
+                  {"mass_scale", spec.mass_scale},
+                  {"local_damping", spec.local_damping},
                   {"unbalanced_pre_peak_mean", unb_mean},
                   {"unbalanced_pre_peak_max", unb_max},
-                  {"steps", steps_}};
-  j["specimen_height0"] = h0_;
-  j["specimen_radius0"] = r0_;
-  return j;
+                  {"steps", steps}};
 }
 
-TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
-                             const std::string& out_dir) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Simulation sim(triaxial_scene(s, spec));
-  std::uint64_t cons = 0;
-  if (spec.path != TriaxialPath::Uniaxial) cons = consolidate(sim, spec, s.shape);
-  sim.set_reference();
-  auto loading = std::make_unique<TriaxialLoading>(sim, spec, s.shape);
-  TriaxialLoading* probe = loading.get();
+TriaxialOutcome drive_loading(Simulation& sim, std::unique_ptr<LoadingProbe> loading,
+                              const TriaxialSpec& spec, const std::string& out_dir,
+                              std::uint64_t setup_steps, std::chrono::steady_clock::time_point t0) {
+  LoadingProbe* probe = loading.get();
   TriaxialOutcome out;
   const std::uint64_t max_steps =
       std::uint64_t(
@@ -337,14 +360,14 @@ TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
     RunOptions opt;
     opt.max_steps = max_steps;
     opt.history_interval = double(spec.record_every) * sim.dt();
-    opt.snapshot_interval = double(spec.snapshot_every) * sim.dt(); // displacement since loading began
+    opt.snapshot_interval =
+        double(spec.snapshot_every) * sim.dt(); // displacement since loading began
     opt.out_dir = out_dir;
     const RunOutcome o = run(sim, probes, opt);
     out.summary = summary(sim, probes, o);
     out.summary["triaxial"] = probe->results(sim);
     out.records = probe->records();
-    loading = nullptr;
-    out.summary["consolidation_steps"] = cons;
+    out.summary["consolidation_steps"] = setup_steps;
     std::ofstream(std::filesystem::path(out_dir) / "summary.json") << out.summary.dump(2) << "\n";
     return out;
   }
@@ -354,12 +377,26 @@ TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
     probe->on_step(sim);
   }
   out.summary["triaxial"] = probe->results(sim);
-  out.summary["consolidation_steps"] = cons;
+  out.summary["consolidation_steps"] = setup_steps;
   out.summary["particles"] = sim.particles().size();
   out.summary["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.records = probe->records();
   return out;
+}
+
+} // namespace triaxial_lab
+
+TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
+                             const std::string& out_dir) {
+  if (s.shape == SpecimenShape::Cuboid) return run_cube_triaxial(s, spec, out_dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim(triaxial_scene(s, spec));
+  std::uint64_t cons = 0;
+  if (spec.path != TriaxialPath::Uniaxial) cons = consolidate(sim, spec, s.shape);
+  sim.set_reference();
+  return triaxial_lab::drive_loading(sim, std::make_unique<TriaxialLoading>(sim, spec, s.shape),
+                                     spec, out_dir, cons, t0);
 }
 
 } // namespace rl

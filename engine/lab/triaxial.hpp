@@ -3,7 +3,9 @@
 // cylinder wall servoing its radius to sigma_3 (our "membrane": the simplest robust choice, see
 // docs/TRIAXIAL.md). Stresses come from the wall reactions over the current areas, strains from
 // the wall positions; compression positive. Paths: conventional compression at constant sigma_3
-// and uniaxial compression (no lateral wall; lateral strain from the outer grains).
+// and uniaxial compression (no lateral wall; lateral strain from the outer grains). Cuboid
+// specimens (six rectangle walls, three independent principal stresses: the true triaxial test of
+// ch. I Sect. 5.3, Fig. 18) run in lab/cube_triaxial.hpp; run_triaxial picks by the shape.
 //
 // A run: build the scene from a specimen and bond it -> consolidate (all walls servo to sigma_3)
 // -> load until the post-peak stop (q below a fraction of the peak, or a strain limit). The
@@ -17,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,11 +31,14 @@ class Simulation;
 // Compression: constant sigma_3, platens in. Uniaxial: no lateral wall. LateralExtension and
 // AxialExtension (ch. I Sect. 5.2): from a hydrostatic state sigma_3 = p0, platens in (out) while
 // the lateral target follows sigma_3 = (3 p0 - sigma_1) / 2, so that 2 d sigma_3 + d sigma_1 = 0.
-enum class TriaxialPath { Compression, Uniaxial, LateralExtension, AxialExtension };
+// TrueTriaxial (cuboid specimens only, Sect. 5.3): sigma_3 on the x walls, sigma_2 on the y walls.
+enum class TriaxialPath { Compression, Uniaxial, LateralExtension, AxialExtension, TrueTriaxial };
 
 struct TriaxialSpec {
   TriaxialPath path = TriaxialPath::Compression;
   double sigma3 = 5e6;                   // Pa, confining stress (compression path)
+  double sigma2 = 0;                     // Pa, true triaxial: intermediate stress (0: = sigma3)
+  std::uint64_t ramp_steps = 0;          // true triaxial: steps of the sigma2 ramp (0: automatic)
   std::string model = "new_bond";        // bond model name (bond_registry.hpp)
   BondParams bond;                       // kn, ks of the grains and the bond parameters
   double grain_friction = 0.3;           // unbonded grain contacts (pairs that were not bonded)
@@ -48,32 +54,52 @@ struct TriaxialSpec {
   double max_strain = 0.03;              // axial strain limit
   double consolidation_tolerance = 0.02; // relative wall-stress error to start loading
   std::uint64_t max_consolidation_steps = 30000;
-  std::uint64_t record_every = 50; // steps between records (E, nu, V_n, peak tracking)
+  std::uint64_t record_every = 50;  // steps between records (E, nu, V_n, peak tracking)
   std::uint64_t snapshot_every = 0; // steps between particle snapshots (0: none) for pictures
   int threads = 0;
 };
 
-// One record of the loading.
+// One record of the loading. Cylinder: eps_l radial, sigma2 = sigma3, eps_2 = eps_l. Cuboid:
+// eps_l = eps_3 (x walls, sigma_3), eps_2 and sigma2 from the y walls.
 struct TriaxialRecord {
   double eps_a, eps_l, eps_v, sigma1, sigma3, q;
   std::size_t tensile, shear;
   double unbalanced;
+  double sigma2 = 0, eps_2 = 0;
 };
+
+namespace triaxial_lab {
+// A loading stage as a probe that keeps its records (the cylinder's and the cube's).
+class LoadingProbe : public Probe {
+public:
+  virtual const std::vector<TriaxialRecord>& records() const = 0;
+};
+
+// Peak of the deviator in the loading direction and the post-peak stop (both loadings): stop
+// once q < stop_fraction x peak at least post_peak_strain past the peak, or at max_strain.
+struct PeakStop {
+  double q = -1e300, eps = 0; // peak (signed in the loading direction) and its strain
+  std::size_t index = 0;      // record of the peak
+  bool stop = false;
+  // d, e: deviator and axial strain times the loading direction, of record `k`.
+  void update(double d, double e, std::size_t k, const TriaxialSpec& spec);
+};
+} // namespace triaxial_lab
 
 // The loading stage as a probe: moves the platens, keeps the wall areas current, records, and
 // stops after the peak. It holds the simulation it controls (the lab owns both).
-class TriaxialLoading : public Probe {
+class TriaxialLoading : public triaxial_lab::LoadingProbe {
 public:
   TriaxialLoading(Simulation& sim, const TriaxialSpec& spec, SpecimenShape shape);
   std::string name() const override { return "triaxial"; }
   void on_start(const Simulation&) override;
   void on_step(const Simulation&) override;
-  bool wants_stop() const override { return stop_; }
+  bool wants_stop() const override { return peak_.stop; }
   void columns(std::vector<std::string>& c) const override;
   void values(const Simulation&, std::vector<double>& v) const override;
   nlohmann::json results(const Simulation&) const override;
 
-  const std::vector<TriaxialRecord>& records() const { return rec_; }
+  const std::vector<TriaxialRecord>& records() const override { return rec_; }
   TriaxialRecord measure() const;
 
 private:
@@ -86,9 +112,7 @@ private:
   std::size_t bonds0_ = 0, cracks0_ = 0;
   std::uint64_t steps_ = 0;
   std::vector<TriaxialRecord> rec_;
-  double peak_q_ = -1e300, peak_eps_ = 0;
-  std::size_t peak_index_ = 0;
-  bool stop_ = false;
+  triaxial_lab::PeakStop peak_;
 };
 
 // Builds the bonded scene of a test from a specimen (bonds added stress-free).
@@ -103,8 +127,33 @@ struct TriaxialOutcome {
   std::vector<TriaxialRecord> records;
 };
 
-// A whole test. With out_dir, history.csv, cracks.csv and summary.json go there (rl::run);
-// without, it runs silently in memory (tests).
+// Helpers shared by the cylinder and the cube loadings (triaxial.cpp, cube_triaxial.cpp).
+namespace triaxial_lab {
+double min_radius(const Simulation& sim);
+// Least-squares slope of y over x (0 if degenerate).
+double slope(const std::vector<double>& x, const std::vector<double>& y);
+// Servos wall `w` to `target` (Pa) with the lab's gain and speed limit.
+void servo_to(Wall& w, double target, const Simulation& sim);
+// The largest relative error of the walls' stresses against `target`.
+double servo_error(const std::vector<Wall>& walls, double target);
+// Cracks since crack index `from`, by mode.
+void count_cracks(const Simulation& sim, std::size_t from, std::size_t& tensile,
+                  std::size_t& shear);
+// The summary keys common to both loadings: peak, residual, cracks, Eq. 8 breakage rate, mean
+// stress drift (p = (sigma1 + sigma2 + sigma3) / 3 against p0), loading facts.
+void common_results(nlohmann::json& j, const Simulation& sim, const TriaxialSpec& spec,
+                    const std::vector<TriaxialRecord>& rec, const PeakStop& peak, double dir,
+                    std::size_t bonds0, double v_platen, double h0, std::uint64_t steps, double p0);
+// Runs a loading probe until it stops (with out_dir: through rl::run, writing history.csv,
+// cracks.csv and summary.json; without: in memory). `setup_steps` goes in the summary
+// (consolidation_steps); t0 is the start of the whole test.
+TriaxialOutcome drive_loading(Simulation& sim, std::unique_ptr<LoadingProbe> loading,
+                              const TriaxialSpec& spec, const std::string& out_dir,
+                              std::uint64_t setup_steps, std::chrono::steady_clock::time_point t0);
+} // namespace triaxial_lab
+
+// A whole test (a cuboid specimen runs run_cube_triaxial). With out_dir, history.csv, cracks.csv
+// and summary.json go there (rl::run); without, it runs silently in memory (tests).
 TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
                              const std::string& out_dir = "");
 
