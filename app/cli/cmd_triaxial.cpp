@@ -1,12 +1,15 @@
 // rocklab triaxial <scenario.toml> --out DIR: builds (or loads) the bonded specimen of a triaxial
 // scenario and runs the test; with --envelope, one test per confinement of [test] confinements
-// (each in DIR/sigma3_<MPa>/) and a table of peak strength vs sigma_3 (envelope.csv). Outputs in
-// docs/TRIAXIAL.md.
+// (each in DIR/sigma3_<MPa>/) and a table of peak strength vs sigma_3 (envelope.csv); with --sweep
+// (cuboid, path = "true_triaxial"), one test per [test] sigma2_values (each in DIR/sigma2_<MPa>/)
+// and a table of peak strength vs sigma_2 (sweep.csv, sweep.json). Outputs in docs/TRIAXIAL.md.
 #include "cli/commands.hpp"
+#include "lab/cube_triaxial.hpp"
 #include "scenario/triaxial_scenario.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,12 +21,95 @@ namespace {
 
 struct TriaxialArgs {
   std::string scenario, out;
-  bool envelope = false, quiet = false;
-  double sigma3 = -1;
+  bool envelope = false, sweep = false, quiet = false;
+  double sigma3 = -1, sigma2 = -1;
   int threads = 0;
 };
 
+// The true triaxial sweep over [test] sigma2_values: one test per sigma_2, each in
+// DIR/sigma2_<MPa>/; a table of peak q, b and Lode angle at the peak, E, nu, cracks (sweep.csv,
+// sweep.json).
+int sweep_command(const TriaxialArgs& a, const TriaxialScenario& sc, const Specimen& sp) {
+  namespace fs = std::filesystem;
+  std::ofstream csv(fs::path(a.out) / "sweep.csv");
+  csv << "sigma3,sigma2,peak_q,peak_sigma1,peak_sigma2,peak_sigma3,b,lode_angle,young_modulus,"
+         "poisson_ratio,poisson_ratio_x,poisson_ratio_y,cracks_tensile,cracks_shear,tensile_share,"
+         "breakage_rate_max,unbalanced_pre_peak_mean,reached_post_peak,wall_seconds\n";
+  nlohmann::json rows = nlohmann::json::array();
+  if (!a.quiet)
+    std::printf("%10s %10s %11s %6s %8s %7s %6s %8s %8s %8s %6s\n", "sigma3/MPa", "sigma2/MPa",
+                "peak_q/MPa", "b", "Lode/deg", "E/GPa", "nu", "tensile", "shear", "V_n max",
+                "unbal");
+  for (double s2 : sc.sigma2_values) {
+    TriaxialSpec t = sc.test;
+    t.sigma2 = s2;
+    char name[64];
+    std::snprintf(name, sizeof name, "sigma2_%g", s2 / 1e6);
+    const std::string dir = (fs::path(a.out) / name).string();
+    fs::create_directories(dir);
+    const auto t0 = std::chrono::steady_clock::now();
+    TriaxialOutcome o = run_triaxial(sp, t, dir);
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    o.summary["scenario"] = {{"path", fs::absolute(a.scenario).string()}, {"title", sc.title}};
+    std::ofstream(fs::path(dir) / "summary.json") << o.summary.dump(2) << "\n";
+    const auto& r = o.summary["triaxial"];
+    const auto& c = r["cracks"];
+    const double unb = r["loading"].value("unbalanced_pre_peak_mean", 0.0);
+    const double vmax = r["breakage_rate"].value("max", 0.0);
+    csv << t.sigma3 << ',' << s2 << ',' << r.value("peak_q", 0.0) << ','
+        << r.value("peak_sigma1", 0.0) << ',' << r.value("peak_sigma2", 0.0) << ','
+        << r.value("peak_sigma3", 0.0) << ',' << r.value("peak_b", 0.0) << ','
+        << r.value("peak_lode_angle", 0.0) << ',' << r.value("young_modulus", 0.0) << ','
+        << r.value("poisson_ratio", 0.0) << ',' << r.value("poisson_ratio_x", 0.0) << ','
+        << r.value("poisson_ratio_y", 0.0) << ',' << c.value("tensile", 0) << ','
+        << c.value("shear", 0) << ',' << c.value("tensile_share", 0.0) << ',' << vmax << ',' << unb
+        << ',' << (r.value("reached_post_peak", false) ? 1 : 0) << ',' << secs << '\n';
+    rows.push_back({{"sigma3", t.sigma3},
+                    {"sigma2", s2},
+                    {"dir", name},
+                    {"wall_seconds", secs},
+                    {"peak_q", r.value("peak_q", 0.0)},
+                    {"peak_sigma1", r.value("peak_sigma1", 0.0)},
+                    {"peak_sigma2", r.value("peak_sigma2", 0.0)},
+                    {"peak_sigma3", r.value("peak_sigma3", 0.0)},
+                    {"peak_b", r.value("peak_b", 0.0)},
+                    {"peak_lode_angle", r.value("peak_lode_angle", 0.0)},
+                    {"young_modulus", r.value("young_modulus", 0.0)},
+                    {"poisson_ratio", r.value("poisson_ratio", 0.0)},
+                    {"cracks", c},
+                    {"breakage_rate_max", vmax},
+                    {"unbalanced_pre_peak_mean", unb},
+                    {"reached_post_peak", r.value("reached_post_peak", false)}});
+    if (!a.quiet)
+      std::printf("%10.4g %10.4g %11.4g %6.3f %8.2f %7.4g %6.3f %8d %8d %8.4f %6.3f\n",
+                  t.sigma3 / 1e6, s2 / 1e6, r.value("peak_q", 0.0) / 1e6, r.value("peak_b", 0.0),
+                  r.value("peak_lode_angle_deg", 0.0), r.value("young_modulus", 0.0) / 1e9,
+                  r.value("poisson_ratio", 0.0), c.value("tensile", 0), c.value("shear", 0), vmax,
+                  unb);
+    std::fflush(stdout);
+  }
+  std::ofstream(fs::path(a.out) / "sweep.json")
+      << nlohmann::json{{"scenario", fs::absolute(a.scenario).string()},
+                        {"title", sc.title},
+                        {"specimen", {{"spheres", sp.size()}, {"bonds", sp.bond_i.size()}}},
+                        {"tests", rows}}
+             .dump(2)
+      << "\n";
+  if (!a.quiet)
+    std::printf("tables: %s, %s\n", (fs::absolute(a.out) / "sweep.csv").string().c_str(),
+                (fs::absolute(a.out) / "sweep.json").string().c_str());
+  return 0;
+}
+
 void describe(const Specimen& s, const std::string& where) {
+  if (s.shape == SpecimenShape::Cuboid) {
+    std::printf("specimen %s: %zu spheres, %zu bonds (coordination %.2f), porosity %.3f, cuboid "
+                "%.4g x %.4g x %.4g m (x, y, z)\n",
+                where.c_str(), s.size(), s.bond_i.size(), s.coordination(), s.porosity,
+                2 * s.half_x, 2 * s.half_y, s.height());
+    return;
+  }
   std::printf("specimen %s: %zu spheres, %zu bonds (coordination %.2f), porosity %.3f, D = %.4g m, "
               "H = %.4g m\n",
               where.c_str(), s.size(), s.bond_i.size(), s.coordination(), s.porosity, s.width(),
@@ -39,6 +125,23 @@ int triaxial_command(const TriaxialArgs& a) {
     if (sc.test.path == TriaxialPath::Compression || sc.test.path == TriaxialPath::Uniaxial)
       sc.test.path = a.sigma3 > 0 ? TriaxialPath::Compression : TriaxialPath::Uniaxial;
   }
+  if (a.sigma2 >= 0) {
+    if (sc.test.path != TriaxialPath::TrueTriaxial)
+      throw std::runtime_error(a.scenario + ": --sigma2 needs path = \"true_triaxial\" in [test]");
+    sc.test.sigma2 = a.sigma2;
+  }
+  if (sc.test.path == TriaxialPath::TrueTriaxial) { // before any work: sigma3 <= sigma2 values
+    if (sc.test.sigma2 < sc.test.sigma3)
+      throw std::runtime_error(a.scenario + ": sigma2 must be >= sigma3 (the x walls carry the "
+                                            "minor principal stress)");
+    for (double v : sc.sigma2_values)
+      if (a.sweep && v < sc.test.sigma3)
+        throw std::runtime_error(a.scenario + ": sigma2_values must be >= sigma3");
+  }
+  if (a.sweep && (sc.test.path != TriaxialPath::TrueTriaxial || sc.sigma2_values.empty()))
+    throw std::runtime_error(
+        a.scenario + ": --sweep needs path = \"true_triaxial\" and 'sigma2_values' in [test]");
+  if (a.sweep && a.envelope) throw std::runtime_error("give --envelope or --sweep, not both");
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec || !fs::is_directory(a.out))
@@ -46,6 +149,7 @@ int triaxial_command(const TriaxialArgs& a) {
   const Specimen sp = scenario_specimen(sc);
   if (!a.quiet) describe(sp, sc.specimen_file.empty() ? "(generated)" : sc.specimen_file);
   save_specimen(sp, (fs::path(a.out) / "specimen").string());
+  if (a.sweep) return sweep_command(a, sc, sp);
 
   std::vector<double> confinements{sc.test.path != TriaxialPath::Uniaxial ? sc.test.sigma3 : 0.0};
   if (a.envelope) {
@@ -99,6 +203,14 @@ int triaxial_command(const TriaxialArgs& a) {
         std::printf("%10.4g %12.4g %12.4g %10.4g %7.3f %8d %8d %8.3f\n", s3 / 1e6, pk / 1e6,
                     res / 1e6, E / 1e9, nu, c.value("tensile", 0), c.value("shear", 0),
                     c.value("tensile_share", 0.0));
+    } else if (!a.quiet && t.path == TriaxialPath::TrueTriaxial) {
+      std::printf("sigma3 = %.4g MPa, sigma2 = %.4g MPa: peak q = %.4g MPa at eps_1 = %.4g (b = "
+                  "%.3f, Lode angle %.2f deg), E = %.4g GPa, nu = %.3f, cracks %d tensile / %d "
+                  "shear; outputs in %s\n",
+                  s3 / 1e6, intermediate_stress(t) / 1e6, pk / 1e6,
+                  r.value("peak_axial_strain", 0.0), r.value("peak_b", 0.0),
+                  r.value("peak_lode_angle_deg", 0.0), E / 1e9, nu, c.value("tensile", 0),
+                  c.value("shear", 0), fs::absolute(dir).string().c_str());
     } else if (!a.quiet) {
       std::printf(
           "sigma3 = %.4g MPa: peak q = %.4g MPa at eps_a = %.4g, residual q = %.4g MPa, E = %.4g "
@@ -123,7 +235,10 @@ void register_triaxial(CLI::App& app) {
   cmd->add_option("--out,-o", args->out, "Output directory (created if missing)")->required();
   cmd->add_flag("--envelope", args->envelope,
                 "One test per [test] confinements; writes envelope.csv");
+  cmd->add_flag("--sweep", args->sweep,
+                "Cube: one true triaxial test per [test] sigma2_values; writes sweep.csv/.json");
   cmd->add_option("--sigma3", args->sigma3, "Override the confining stress, Pa (0: uniaxial)");
+  cmd->add_option("--sigma2", args->sigma2, "Override the intermediate stress, Pa (true_triaxial)");
   cmd->add_option("--threads,-j", args->threads, "OpenMP threads (default: all cores)");
   cmd->add_flag("--quiet,-q", args->quiet, "No report");
   cmd->callback([args] {

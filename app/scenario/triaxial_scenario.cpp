@@ -98,11 +98,13 @@ void read_bond(Table& t, TriaxialSpec& ts, const SpecimenSpec& sp) {
 void read_test(Table& t, TriaxialScenario& s) {
   TriaxialSpec& p = s.test;
   const std::string path = t.choice(
-      "path", "compression", {"compression", "uniaxial", "lateral_extension", "axial_extension"});
+      "path", "compression",
+      {"compression", "uniaxial", "lateral_extension", "axial_extension", "true_triaxial"});
   p.path = path == "compression"         ? TriaxialPath::Compression
            : path == "uniaxial"          ? TriaxialPath::Uniaxial
            : path == "lateral_extension" ? TriaxialPath::LateralExtension
-                                         : TriaxialPath::AxialExtension;
+           : path == "axial_extension"   ? TriaxialPath::AxialExtension
+                                         : TriaxialPath::TrueTriaxial;
   p.sigma3 = t.non_negative("sigma3", p.path == TriaxialPath::Uniaxial ? 0 : 5e6);
   if (p.path != TriaxialPath::Uniaxial && !(p.sigma3 > 0))
     t.fail(*t.node("sigma3"),
@@ -110,6 +112,26 @@ void read_test(Table& t, TriaxialScenario& s) {
   s.confinements = t.numbers("confinements");
   for (double c : s.confinements)
     if (!(c >= 0)) t.fail(*t.node("confinements"), "'confinements' in [test] must be >= 0 (Pa)");
+  // True triaxial (cuboid, ch. I Sect. 5.3): sigma2 on the y walls, sigma3 on the x walls.
+  const bool cube_path = p.path == TriaxialPath::TrueTriaxial;
+  for (const char* k : {"sigma2", "sigma2_values", "ramp_steps"})
+    if (t.has(k) && !cube_path)
+      t.fail(*t.node(k), std::string("'") + k + "' in [test] needs path = \"true_triaxial\"");
+  p.sigma2 = t.positive("sigma2", p.sigma3);
+  if (p.sigma2 < p.sigma3)
+    t.fail(*t.node("sigma2"), "'sigma2' in [test] must be >= sigma3 (the x walls carry the "
+                              "minor principal stress)");
+  s.sigma2_values = t.numbers("sigma2_values");
+  for (double v : s.sigma2_values)
+    if (!(v >= p.sigma3))
+      t.fail(*t.node("sigma2_values"), "'sigma2_values' in [test] must be >= sigma3 (Pa)");
+  p.ramp_steps = std::uint64_t(t.integer("ramp_steps", 0, 0));
+  if (cube_path && s.specimen.shape != SpecimenShape::Cuboid && s.specimen_file.empty())
+    t.fail(*t.node("path"), "path = \"true_triaxial\" in [test] needs shape = \"cuboid\" in "
+                            "[specimen]");
+  if (p.path == TriaxialPath::Uniaxial && s.specimen.shape == SpecimenShape::Cuboid)
+    t.fail(*t.node("path"), "path = \"uniaxial\" in [test] drives cylinder specimens only (a "
+                            "cuboid needs sigma3 > 0)");
   p.grain_friction = t.non_negative("grain_friction", p.grain_friction);
   p.wall_stiffness_ratio = t.positive("wall_stiffness_ratio", p.wall_stiffness_ratio);
   p.mass_scale = t.positive("mass_scale", p.mass_scale);

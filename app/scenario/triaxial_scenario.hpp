@@ -18,7 +18,8 @@ struct TriaxialScenario {
   std::string specimen_file; // load this specimen (stem, relative to the scenario) if set...
   std::string save_file;     // ... or generate it and save it here if set
   TriaxialSpec test;
-  std::vector<double> confinements; // sigma_3 values of an envelope (Pa)
+  std::vector<double> confinements;  // sigma_3 values of an envelope (Pa)
+  std::vector<double> sigma2_values; // sigma_2 values of a true triaxial sweep (Pa, cuboid)
 };
 
 TriaxialScenario load_triaxial_scenario(const std::string& path);
