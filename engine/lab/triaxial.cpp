@@ -390,6 +390,9 @@ TriaxialOutcome drive_loading(Simulation& sim, std::unique_ptr<LoadingProbe> loa
 TriaxialOutcome run_triaxial(const Specimen& s, const TriaxialSpec& spec,
                              const std::string& out_dir) {
   if (s.shape == SpecimenShape::Cuboid) return run_cube_triaxial(s, spec, out_dir);
+  if (spec.path == TriaxialPath::TrueTriaxial) // before any work
+    throw SceneError("triaxial: the true triaxial path needs a cuboid specimen (shape = "
+                     "\"cuboid\")");
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(triaxial_scene(s, spec));
   std::uint64_t cons = 0;

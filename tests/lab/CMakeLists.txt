@@ -5,6 +5,7 @@ add_executable(test_lab
   test_specimen.cpp
   test_triaxial.cpp
   test_triaxial_scenario.cpp
+  test_cube_triaxial.cpp
 )
 target_link_libraries(test_lab PRIVATE rocklab_engine rocklab_scenario GTest::gtest_main)
 target_compile_definitions(test_lab PRIVATE ROCKLAB_SAMPLES="${PROJECT_SOURCE_DIR}/samples")
