@@ -4,6 +4,7 @@ add_library(rocklab_engine STATIC
   core/material.cpp
   core/simulation.cpp
   boundary/wall.cpp
+  boundary/mesh_wall.cpp
   body/clumps.cpp
   body/clump_builder.cpp
   search/neighbour_list.cpp

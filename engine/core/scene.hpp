@@ -4,6 +4,7 @@
 
 #include "body/clumps.hpp"
 #include "bond/bond.hpp"
+#include "boundary/mesh_wall.hpp"
 #include "boundary/wall.hpp"
 #include "core/material.hpp"
 #include "core/particles.hpp"
@@ -30,6 +31,7 @@ struct Scene {
   std::vector<Material> materials;
   Particles particles;
   std::vector<Wall> walls;
+  std::vector<MeshWall> meshes; // static triangle-mesh walls (terrain); none: no mesh stage
   std::vector<BondParams> bond_groups; // parameter groups the bonds refer to
   BondList bonds;                      // bonds present at the start (e.g. a loaded specimen)
   Clumps clumps;                       // rigid bodies; their members are flagged particles

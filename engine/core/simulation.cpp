@@ -143,6 +143,9 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   alpha_prev_.assign(P.size(), Vec3{});
   wall_contacts_.resize(scene_.walls.size());
   wall_shift_.assign(scene_.walls.size(), 0);
+  for (auto& m : scene_.meshes) // weld, normals, grid index; throws SceneError
+    if (!m.prepared()) m.prepare();
+  mesh_contacts_.resize(scene_.meshes.size());
   rebuild();
   compute_critical_dt(true);
   if (opt.time_step > 0) {
@@ -198,6 +201,15 @@ void Simulation::compute_critical_dt(bool initial) {
       kr[i] += wall.contact.ks * P.radius[i] * P.radius[i];
     }
   }
+  for (std::size_t w = 0; w < scene_.meshes.size(); ++w) { // each merged mesh contact: a spring
+    const MeshWall& mesh = scene_.meshes[w];
+    const MeshContacts& mc = mesh_contacts_[w];
+    for (std::size_t c = 0; c < mc.particle.size(); ++c) {
+      const auto i = mc.particle[c];
+      kt[i] += mc.count[c] * mesh.contact.kn;
+      kr[i] += mc.count[c] * mesh.contact.ks * P.radius[i] * P.radius[i];
+    }
+  }
   // A particle without contacts may still meet the stiffest contact it can have.
   const std::size_t nm = scene_.materials.size();
   std::vector<double> kmax_n(nm, 0), kmax_s(nm, 0);
@@ -209,6 +221,10 @@ void Simulation::compute_critical_dt(bool initial) {
     for (const auto& w : scene_.walls) {
       kmax_n[a] = std::max(kmax_n[a], w.contact.kn);
       kmax_s[a] = std::max(kmax_s[a], w.contact.ks);
+    }
+    for (const auto& m : scene_.meshes) {
+      kmax_n[a] = std::max(kmax_n[a], m.contact.kn);
+      kmax_s[a] = std::max(kmax_s[a], m.contact.ks);
     }
   }
   double best = 1e300;
@@ -340,6 +356,9 @@ void Simulation::rebuild() {
     wall_contacts_[w] = std::move(next_w);
     wall_shift_[w] = 0;
   }
+  // Mesh-wall candidates (static meshes: the particles' displacement decides the rebuild).
+  for (std::size_t w = 0; w < scene_.meshes.size(); ++w)
+    mesh_candidates(scene_.meshes[w], P, skin_, mesh_contacts_[w]);
 
   pos_at_build_ = P.pos;
   max_disp2_ = 0;
@@ -531,6 +550,29 @@ void Simulation::wall_stage() {
   }
 }
 
+// Triangle-mesh walls (boundary/mesh_wall.hpp): the same contact law and ledger terms as the
+// plane walls, forces added to the particles serially in candidate order.
+void Simulation::mesh_stage() {
+  Timer timer(times_.meshes);
+  auto& P = scene_.particles;
+  for (std::size_t w = 0; w < scene_.meshes.size(); ++w) {
+    MeshWall& mesh = scene_.meshes[w];
+    MeshContacts& mc = mesh_contacts_[w];
+    const MeshStageSums s = mesh_contact_forces(mesh, P, acc_prev_, alpha_prev_, dt_, mc);
+    strain_now_ += s.strain;
+    acc_.dissipated_viscous += s.viscous;
+    acc_.dissipated_friction += s.friction;
+    mesh.force = s.force;
+    mesh.normal_force = s.normal_force;
+    mesh.contacts = s.contacts;
+    for (std::size_t c = 0; c < mc.particle.size(); ++c) {
+      if (!mc.count[c]) continue;
+      P.force[mc.particle[c]] += mc.force[c];
+      P.torque[mc.particle[c]] += mc.torque[c];
+    }
+  }
+}
+
 void Simulation::integrate_stage() {
   Timer timer(times_.integrate);
   auto& P = scene_.particles;
@@ -655,6 +697,7 @@ void Simulation::step() {
   contact_stage();
   if (!scene_.bonds.i.empty()) bond_stage();
   if (!scene_.walls.empty()) wall_stage();
+  if (!scene_.meshes.empty()) mesh_stage();
   integrate_stage();
   if (scene_.clumps.size() > 0) clump_stage();
   if (!scene_.walls.empty()) move_walls();
@@ -718,6 +761,9 @@ std::size_t Simulation::touching_contacts() const {
     c += t;
   for (const auto& w : wall_contacts_)
     for (auto t : w.touching)
+      c += t;
+  for (const auto& m : mesh_contacts_)
+    for (auto t : m.count)
       c += t;
   return c;
 }

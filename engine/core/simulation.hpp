@@ -41,6 +41,7 @@ struct WallContacts {
 
 struct StageTimes { // seconds spent per stage, cumulative
   double search = 0, contacts = 0, bonds = 0, walls = 0, integrate = 0, clumps = 0;
+  double meshes = 0; // triangle-mesh walls (contact forces; their candidates count in search)
 };
 
 class Simulation {
@@ -70,6 +71,9 @@ public:
   const std::vector<Wall>& walls() const { return scene_.walls; }
   const ContactList& contacts() const { return contacts_; }
   const std::vector<WallContacts>& wall_contacts() const { return wall_contacts_; }
+  // Triangle-mesh walls (terrain) and their contacts (boundary/mesh_wall.hpp).
+  const std::vector<MeshWall>& meshes() const { return scene_.meshes; }
+  const std::vector<MeshContacts>& mesh_contacts() const { return mesh_contacts_; }
   const StageTimes& stage_times() const { return times_; }
 
   // Velocities synchronised to the current time (leapfrog keeps them at half steps).
@@ -107,6 +111,7 @@ private:
   void rebuild();
   void contact_stage();
   void wall_stage();
+  void mesh_stage();
   void bond_stage();
   void clump_stage();
   void index_bonds();
@@ -123,6 +128,7 @@ private:
   std::vector<ContactParams> pair_params_;
   ContactList contacts_;
   std::vector<WallContacts> wall_contacts_;
+  std::vector<MeshContacts> mesh_contacts_;
   std::vector<std::uint32_t> adj_first_, adj_; // per particle: its pairs (pair << 1 | is_j)
   std::vector<std::uint32_t> bond_adj_first_, bond_adj_; // the same for bonds
   std::vector<std::uint64_t> bond_keys_;                 // sorted (i << 32 | j) of all bonds

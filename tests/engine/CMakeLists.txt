@@ -1,6 +1,7 @@
 add_executable(test_engine
   test_contact_linear.cpp
   test_walls.cpp
+  test_mesh_wall.cpp
   test_bonds.cpp
   test_clumps.cpp
   test_neighbour_list.cpp
