@@ -212,13 +212,36 @@ TEST(CubeTriaxial, ElasticModuliMatchTheCylinder) {
   EXPECT_NEAR(mean(nu[1]), mean(nu[0]), 0.04);
 }
 
-// Wrong shape/path combinations stop before any work.
+// Sect. 5.2 on the cube: lateral extension from a hydrostatic 60 MPa keeps the mean stress
+// (both lateral pairs follow (3 p0 - sigma1) / 2) and stays on the compression meridian (Lode
+// angle +pi/6: the two lateral stresses equal within the servo error).
+TEST(CubeTriaxial, LateralExtensionKeepsTheMeanStress) {
+  TriaxialSpec t = table1(60e6, 0);
+  t.path = TriaxialPath::LateralExtension;
+  t.max_strain = 0.015;
+  const auto o = run_triaxial(small_cube(), t);
+  const auto& r = o.summary["triaxial"];
+  std::printf("[ lab      ] cube lateral extension: peak q %.1f MPa (sigma1 %.1f, sigma2 %.1f, "
+              "sigma3 %.1f MPa), mean stress within %.2f %%, Lode %.2f deg, %.1f s\n",
+              r.value("peak_q", 0.0) / 1e6, r.value("peak_sigma1", 0.0) / 1e6,
+              r.value("peak_sigma2", 0.0) / 1e6, r.value("peak_sigma3", 0.0) / 1e6,
+              100 * r.value("mean_stress_max_deviation", 1.0), r.value("peak_lode_angle_deg", 0.0),
+              o.summary.value("wall_seconds", 0.0));
+  EXPECT_LT(r.value("mean_stress_max_deviation", 1.0), 0.02);
+  EXPECT_GT(r.value("peak_q", 0.0), 0.0);
+  EXPECT_NEAR(r.value("peak_lode_angle_deg", 0.0), 30.0, 1.0);
+  EXPECT_TRUE(r.value("cracks_equal_intact_loss", false));
+}
+
+// Wrong shape/path combinations stop before any work (the specimens here are empty).
 TEST(CubeTriaxial, PathNeedsItsShape) {
-  EXPECT_THROW(run_triaxial(lab_test::small_cylinder(), table1(20e6, 40e6)), SceneError);
+  Specimen cylinder, cube;
+  cube.shape = SpecimenShape::Cuboid;
+  EXPECT_THROW(run_triaxial(cylinder, table1(20e6, 40e6)), SceneError);
   TriaxialSpec t = table1(0, 0);
   t.path = TriaxialPath::Uniaxial;
-  EXPECT_THROW(run_triaxial(small_cube(), t), SceneError);
-  EXPECT_THROW(run_triaxial(small_cube(), table1(40e6, 20e6)), SceneError); // sigma2 < sigma3
+  EXPECT_THROW(run_triaxial(cube, t), SceneError);
+  EXPECT_THROW(run_triaxial(cube, table1(40e6, 20e6)), SceneError); // sigma2 < sigma3
 }
 
 namespace {
