@@ -148,6 +148,7 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   mesh_contacts_.resize(scene_.meshes.size());
   rebuild();
   compute_critical_dt(true);
+  stiffness_changed(); // the stiffnesses the critical step was computed with
   if (opt.time_step > 0) {
     set_time_step(opt.time_step);
   } else {
@@ -236,7 +237,7 @@ void Simulation::compute_critical_dt(bool initial) {
     const double k_r = std::max(kr[i], kmax_s[m] * r2);
     double d = std::sqrt(P.mass[i] / k_t);
     if (k_r > 0 && !(P.flags[i] & kFixedRotation)) d = std::min(d, std::sqrt(P.inertia[i] / k_r));
-    best = std::min(best, d);
+    if (d < best) best = d, crit_index_ = std::int64_t(i), crit_is_clump_ = false;
   }
   // A clump: its whole mass against the sum of its members' contact stiffnesses, and its smallest
   // moment of inertia against that stiffness at the largest lever arm.
@@ -251,11 +252,53 @@ void Simulation::compute_critical_dt(bool initial) {
     }
     ksum = std::max(ksum, kmax);
     const double imin = std::min({K.inertia[c].x, K.inertia[c].y, K.inertia[c].z});
-    best = std::min({best, std::sqrt(K.mass[c] / ksum), std::sqrt(imin / (ksum * reach * reach))});
+    const double d =
+        std::min(std::sqrt(K.mass[c] / ksum), std::sqrt(imin / (ksum * reach * reach)));
+    if (d < best) best = d, crit_index_ = std::int64_t(c), crit_is_clump_ = true;
   }
   if (initial) dt_critical_ = best;
   dt_critical_now_ = best;
   if (!initial && dt_ > dt_critical_now_) ++dt_warnings_;
+}
+
+// Why the step is now above the critical one: the particle (or clump) that sets the critical
+// step, with its mass and the stiffness it meets, split by source. Built only on the failure path.
+std::string Simulation::time_step_diagnosis() const {
+  const auto& P = scene_.particles;
+  std::ostringstream o;
+  o << "time step " << fmt_g(dt_) << " s is above the current critical step "
+    << fmt_g(dt_critical_now_) << " s at step " << step_ << " (t = " << fmt_g(time_) << " s): ";
+  if (crit_is_clump_ || crit_index_ < 0) {
+    o << "clump " << crit_index_ << " sets it";
+  } else {
+    const auto i = std::uint32_t(crit_index_);
+    double kc = 0, kb = 0, kw = 0, kw_max = 0;
+    std::string wall_name;
+    const auto& C = contacts_;
+    for (std::size_t p = 0; p < C.size(); ++p) {
+      if ((C.i[p] != i && C.j[p] != i) || C.bonded[p]) continue;
+      const double rs = P.radius[C.i[p]] + P.radius[C.j[p]];
+      if (norm2(P.pos[C.j[p]] - P.pos[C.i[p]]) < rs * rs)
+        kc += params(P.material[C.i[p]], P.material[C.j[p]]).kn;
+    }
+    for (std::size_t b = 0; b < scene_.bonds.size(); ++b)
+      if (scene_.bonds.i[b] == i || scene_.bonds.j[b] == i)
+        kb += scene_.bond_groups[scene_.bonds.group[b]].kn;
+    for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
+      const Wall& wall = scene_.walls[w];
+      if (wall_gap(wall, P.pos[i], P.radius[i]) < 0) kw += wall.contact.kn;
+      if (wall.contact.kn > kw_max) kw_max = wall.contact.kn, wall_name = wall.name;
+    }
+    o << "particle " << P.id[i] << " (radius " << fmt_g(P.radius[i]) << " m, mass "
+      << fmt_g(P.mass[i]) << " kg) meets normal stiffness: contacts " << fmt_g(kc) << " N/m, bonds "
+      << fmt_g(kb) << " N/m, walls touching " << fmt_g(kw) << " N/m";
+    if (!wall_name.empty())
+      o << " (stiffest wall '" << wall_name << "', k_n " << fmt_g(kw_max) << " N/m)";
+  }
+  o << ". A stiffness, mass or radius changed during the run (or contacts piled up): the leapfrog "
+       "is unstable beyond the critical step, so the run stops here; set a smaller time_step or "
+       "safety_factor";
+  return o.str();
 }
 
 void Simulation::rebuild() {
@@ -685,7 +728,29 @@ void Simulation::move_walls() {
   }
 }
 
+// Wall and bond-group stiffnesses as last seen; they may be changed between steps (lab phases,
+// user code).
+bool Simulation::stiffness_changed() {
+  std::size_t k = 0;
+  bool changed = false;
+  auto see = [&](double v) {
+    if (k == stiffness_seen_.size()) stiffness_seen_.push_back(v), changed = true;
+    if (stiffness_seen_[k] != v) stiffness_seen_[k] = v, changed = true;
+    ++k;
+  };
+  for (const auto& w : scene_.walls)
+    see(w.contact.kn), see(w.contact.ks);
+  for (const auto& g : scene_.bond_groups)
+    see(g.kn), see(g.ks), see(g.kr);
+  return changed;
+}
+
 void Simulation::step() {
+  // A stiffer wall or bond group re-evaluates the critical step at once (through a rebuild), not
+  // at the next displacement-driven rebuild: by then an unstable contact may have pumped energy
+  // in for thousands of steps (measured: 9,000 steps, energy x 10^4, for a floor made 10^4 x
+  // stiffer under a resting sphere).
+  if (stiffness_changed()) need_rebuild_ = true;
   if (!need_rebuild_) {
     double wall_max = 0;
     for (double s : wall_shift_)
@@ -693,7 +758,13 @@ void Simulation::step() {
     const double d = std::sqrt(max_disp2_);
     need_rebuild_ = 2 * d > skin_ || d + wall_max > skin_;
   }
-  if (need_rebuild_) rebuild();
+  if (need_rebuild_) {
+    rebuild();
+    // The critical step is re-evaluated at each rebuild: a step now above it (a stiffer wall or
+    // bond, a lighter particle set mid-run) would grow energy without bound. Stop with the cause
+    // rather than run on (this used to be counted in dt_warnings() only: silent garbage).
+    if (step_ > 0 && dt_ > dt_critical_now_) throw InstabilityError(time_step_diagnosis());
+  }
   contact_stage();
   if (!scene_.bonds.i.empty()) bond_stage();
   if (!scene_.walls.empty()) wall_stage();
@@ -925,8 +996,15 @@ std::size_t Simulation::bond_contacts(double gap_tolerance, std::uint8_t model, 
   index_bonds();
   rebuild();
   compute_critical_dt(true);
-  if (dt_ > dt_critical_)
-    dt_ = scene_.options.time_step > 0 ? dt_ : scene_.options.safety_factor * dt_critical_;
+  if (dt_ > dt_critical_) {
+    // The bonds stiffened the scene: a requested time_step above the new critical one is refused
+    // (it was kept silently); a step from safety_factor follows the new critical step.
+    if (scene_.options.time_step > 0)
+      throw SceneError("bond_contacts: with the new bonds the critical step is " +
+                       fmt_g(dt_critical_) + " s, below the requested time_step " + fmt_g(dt_) +
+                       " s; use at most " + fmt_g(dt_critical_) + " s or set safety_factor");
+    dt_ = scene_.options.safety_factor * dt_critical_;
+  }
   return made;
 }
 
@@ -938,8 +1016,9 @@ void Simulation::bond_stage() {
   const std::size_t nbond = B.size();
   const double dt = dt_;
   const std::size_t nb = blocks_of(nbond);
-  std::vector<double> buf(5 * nb, 0.0); // strain, viscous, friction, released, (unused)
+  std::vector<double> buf(5 * nb, 0.0); // strain, viscous, friction, released, first bad bond + 1
   std::vector<std::vector<Crack>> block_cracks(nb);
+  const double max_ratio = scene_.options.max_overlap_ratio;
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
     double* out = &buf[5 * b];
@@ -953,6 +1032,9 @@ void Simulation::bond_stage() {
       k.gap = dist - P.radius[i] - P.radius[j];
       k.ri = P.radius[i];
       k.rj = P.radius[j];
+      // The bond owns the pair, so the contact stage's overlap check does not see it: a bond far
+      // softer than the contacts let two spheres pass through each other silently. Same limit.
+      if (-k.gap > max_ratio * std::min(k.ri, k.rj) && out[4] == 0) out[4] = double(q) + 1;
       const double li = k.ri + 0.5 * k.gap, lj = k.rj + 0.5 * k.gap;
       k.v_rel = (P.vel[j] - cross(P.omega[j], k.n * lj)) - (P.vel[i] + cross(P.omega[i], k.n * li));
       k.w_rel = P.omega[j] - P.omega[i];
@@ -986,6 +1068,18 @@ void Simulation::bond_stage() {
     acc_.dissipated_friction += buf[5 * b + 2];
     acc_.dissipated_bond += buf[5 * b + 3];
     cracks_.insert(cracks_.end(), block_cracks[b].begin(), block_cracks[b].end());
+    if (buf[5 * b + 4] > 0) {
+      const std::size_t q = std::size_t(buf[5 * b + 4] - 1);
+      const auto i = B.i[q], j = B.j[q];
+      const double ov = P.radius[i] + P.radius[j] - norm(P.pos[j] - P.pos[i]);
+      throw InstabilityError(
+          "exploding overlap at step " + std::to_string(step_) + " (t = " + fmt_g(time_) +
+          " s): bonded particles " + std::to_string(P.id[i]) + " and " + std::to_string(P.id[j]) +
+          " (bond " + std::to_string(q) + ", group '" + scene_.bond_groups[B.group[q]].name +
+          "', k_n " + fmt_g(scene_.bond_groups[B.group[q]].kn) + " N/m) overlap by " + fmt_g(ov) +
+          " m, more than " + fmt_g(max_ratio) +
+          " of the smaller radius — the bond is too soft for the load, or the time step too large");
+    }
   }
   const std::size_t n = P.size();
 #pragma omp parallel for schedule(static) if (n > 2048)

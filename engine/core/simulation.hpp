@@ -120,6 +120,8 @@ private:
   void integrate_stage();
   void move_walls();
   void compute_critical_dt(bool initial);
+  std::string time_step_diagnosis() const; // why dt > the current critical step
+  bool stiffness_changed(); // wall or bond-group stiffness changed since the last call
   ContactParams params(std::int32_t mi, std::int32_t mj) const {
     return pair_params_[std::size_t(mi) * scene_.materials.size() + std::size_t(mj)];
   }
@@ -142,6 +144,9 @@ private:
   std::vector<double> wall_shift_;     // wall motion since the last build
   double skin_ = 0;
   double dt_ = 0, dt_critical_ = 0, dt_critical_now_ = 0;
+  std::int64_t crit_index_ = -1; // the particle (or clump) that sets dt_critical_now_
+  bool crit_is_clump_ = false;
+  std::vector<double> stiffness_seen_; // wall and bond-group k_n, k_s (k_r) at the last step
   double time_ = 0;
   std::uint64_t step_ = 0, rebuilds_ = 0, dt_warnings_ = 0;
   bool need_rebuild_ = true;
