@@ -16,3 +16,12 @@ gtest_discover_tests(test_engine PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
 if(ROCKLAB_HAVE_RENDER)
   target_compile_definitions(test_engine PRIVATE ROCKLAB_HAVE_RENDER=1)
 endif()
+
+# Numerical-stability stress tests: fast ones in the default suite (label engine), the long
+# ones (10^6-step undamped runs, larger stress scenes) under the `extended` label.
+add_executable(test_stability test_stability.cpp)
+target_link_libraries(test_stability PRIVATE rocklab_engine GTest::gtest_main)
+gtest_discover_tests(test_stability PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
+add_executable(test_stability_extended test_stability_extended.cpp)
+target_link_libraries(test_stability_extended PRIVATE rocklab_engine GTest::gtest_main)
+gtest_discover_tests(test_stability_extended PROPERTIES LABELS extended DISCOVERY_TIMEOUT 60)
