@@ -32,6 +32,7 @@ add_library(rocklab_geometry STATIC
   fill/metrics.cpp
   io/block_io.cpp
   reconstruct.cpp
+  terrain.cpp
 )
 target_include_directories(rocklab_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rocklab_geometry
@@ -39,3 +40,7 @@ target_link_libraries(rocklab_geometry
   PRIVATE assimp::assimp CGAL::CGAL OpenMP::OpenMP_CXX)
 # CGAL's headers are not -Wextra clean; keep our own warnings visible but silence theirs.
 set_source_files_properties(mesh/repair.cpp mesh/raycast.cpp PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter")
+
+# The synthetic terrain generator (samples/terrain).
+add_executable(rocklab-terrain terrain_tool.cpp)
+target_link_libraries(rocklab-terrain PRIVATE rocklab_geometry)
