@@ -3,6 +3,7 @@
 #include "contact/registry.hpp"
 #include "geometry/reconstruct.hpp"
 #include "geometry/sh/random.hpp"
+#include "geometry/terrain.hpp"
 
 #include "scenario/lab_toml_table.hpp"
 
@@ -80,7 +81,27 @@ void read_bond(Table& t, RockfallSpec& r) {
   t.finish();
 }
 
-void read_bedrock(Table& t, RockfallSpec& r) {
+void read_bedrock(Table& t, RockfallScenario& s, const std::filesystem::path& base) {
+  RockfallSpec& r = s.spec;
+  RockfallTerrainRequest& tr = s.terrain;
+  if (t.has("mesh")) {
+    tr.enabled = true;
+    tr.path = (base / t.choice("mesh", "", {})).lexically_normal().string();
+    if (!std::filesystem::is_regular_file(tr.path))
+      t.fail(*t.node("mesh"), "terrain mesh file not found: " + tr.path);
+  }
+  for (const char* k : {"scale", "offset", "merge_angle"})
+    if (t.has(k) && !tr.enabled)
+      t.fail(*t.node(k), std::string("'") + k + "' in [bedrock] needs a terrain 'mesh'");
+  tr.scale = t.positive("scale", 1.0);
+  const std::vector<double> off = t.numbers("offset");
+  if (!off.empty()) {
+    if (off.size() != 3) t.fail(*t.node("offset"), "'offset' in [bedrock] must be [x, y, z] in m");
+    tr.offset = {off[0], off[1], off[2]};
+  }
+  tr.merge_angle = t.non_negative("merge_angle", 10);
+  if (tr.merge_angle >= 90)
+    t.fail(*t.node("merge_angle"), "'merge_angle' in [bedrock] must be < 90 degrees");
   const std::string type = t.choice("type", "smooth", {"smooth", "clastic"});
   r.bedrock = table3_bedrock(type);
   r.bedrock.kn = t.positive("kn", r.bedrock.kn);
@@ -95,7 +116,27 @@ void read_bedrock(Table& t, RockfallSpec& r) {
   t.finish();
 }
 
-void read_drop(Table& t, RockfallSpec& r) {
+void read_drop(Table& t, RockfallScenario& s) {
+  RockfallSpec& r = s.spec;
+  const bool terrain = s.terrain.enabled;
+  for (const char* k : {"release", "velocity"})
+    if (t.has(k) && !terrain)
+      t.fail(*t.node(k), std::string("'") + k + "' in [drop] needs a terrain ([bedrock] mesh)");
+  if (terrain && t.has("incident_angle"))
+    t.fail(*t.node("incident_angle"), "'incident_angle' in [drop] does not apply to a terrain "
+                                      "(the terrain's own slope sets it)");
+  const std::vector<double> rel = t.numbers("release");
+  if (!rel.empty()) {
+    if (rel.size() != 2)
+      t.fail(*t.node("release"), "'release' in [drop] must be [x, y] in m (above the terrain)");
+    r.release_x = rel[0], r.release_y = rel[1];
+  }
+  const std::vector<double> vel = t.numbers("velocity");
+  if (!vel.empty()) {
+    if (vel.size() != 3)
+      t.fail(*t.node("velocity"), "'velocity' in [drop] must be [vx, vy, vz] in m/s");
+    r.throw_velocity = {vel[0], vel[1], vel[2]};
+  }
   r.drop_height = t.non_negative("height", 1.6);
   r.incident_angle = t.number("incident_angle", 90);
   if (!(r.incident_angle > 0 && r.incident_angle <= 90))
@@ -185,11 +226,11 @@ RockfallScenario parse_rockfall_scenario(const std::string& text, const std::str
   }
   {
     Table t(sub(root, "bedrock", name, false), "[bedrock]", name);
-    read_bedrock(t, s.spec);
+    read_bedrock(t, s, base);
   }
   {
     Table t(sub(root, "drop", name, false), "[drop]", name);
-    read_drop(t, s.spec);
+    read_drop(t, s);
   }
   {
     Table t(sub(root, "field", name, false), "[field]", name);
@@ -322,6 +363,27 @@ nlohmann::json build_block(RockfallScenario& s) {
     std::mt19937_64 g(s.seed);
     std::normal_distribution<double> n(0, 1);
     s.spec.orientation = normalized(Quat{n(g), n(g), n(g), n(g)});
+  }
+  if (s.terrain.enabled && !s.spec.has_terrain()) {
+    const auto t1 = std::chrono::steady_clock::now();
+    geom::TerrainImportOptions to;
+    to.scale = s.terrain.scale;
+    to.offset = {s.terrain.offset.x, s.terrain.offset.y, s.terrain.offset.z};
+    const geom::TriMesh tm = geom::load_terrain(s.terrain.path, to);
+    MeshWall& m = s.spec.terrain;
+    m.vertices.clear();
+    m.triangles.clear();
+    for (const auto& v : tm.vertices)
+      m.vertices.push_back({v.x(), v.y(), v.z()});
+    for (const auto& f : tm.faces)
+      m.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
+    m.merge_angle_deg = s.terrain.merge_angle;
+    s.spec.terrain_source = s.terrain.path;
+    rep["terrain"] = {
+        {"path", s.terrain.path},
+        {"triangles", m.triangles.size()},
+        {"vertices", m.vertices.size()},
+        {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count()}};
   }
   rep["spheres"] = b.spheres.size();
   rep["volume"] = b.volume;

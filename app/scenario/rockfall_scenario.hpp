@@ -40,10 +40,20 @@ struct RockfallField {
   double equivalent_length = 0;
 };
 
+// [bedrock] mesh = "..." : a triangle-mesh terrain instead of the plane (geometry/terrain.hpp).
+struct RockfallTerrainRequest {
+  bool enabled = false;
+  std::string path;        // resolved against the scenario
+  double scale = 1.0;      // file units -> m
+  Vec3 offset;             // m, after scaling
+  double merge_angle = 10; // deg (engine/boundary/mesh_wall.hpp, rule 3)
+};
+
 struct RockfallScenario {
   std::string path, title;
   std::uint64_t seed = 1;
   RockfallBlockRequest block;
+  RockfallTerrainRequest terrain;
   bool random_orientation = false;
   RockfallSpec spec; // everything but spec.block (see build_block)
   RockfallField field;
@@ -53,7 +63,8 @@ struct RockfallScenario {
 RockfallScenario load_rockfall_scenario(const std::string& path);
 RockfallScenario parse_rockfall_scenario(const std::string& text, const std::string& source_name);
 
-// Builds the block (reconstruction, fill) and the orientation; returns a report of it.
+// Builds the block (reconstruction, fill) and the orientation, and loads the terrain mesh when
+// there is one; returns a report of it.
 nlohmann::json build_block(RockfallScenario& s);
 
 // Runs the scenario's spec (block built) and adds the scenario, field values and comparison.

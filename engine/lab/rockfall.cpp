@@ -81,6 +81,8 @@ std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
   const double dt_coarse = std::max(dt_fine, 0.9 * sim.critical_dt());
   const double reach = bounding_radius(b) + 2 * sim.skin();
   const Vec3 g = sim.scene().options.gravity;
+  const bool terrain = spec.has_terrain();
+  auto bed_contacts = [&] { return terrain ? sim.meshes()[0].contacts : sim.walls()[0].contacts; };
   std::vector<Probe*> raw;
   for (auto& p : probes)
     raw.push_back(p.get());
@@ -126,14 +128,16 @@ std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
           x += P.pos[i] * P.mass[i], v += P.vel[i] * P.mass[i], m += P.mass[i];
         x = x / m, v = v / m;
       }
-      const bool flying =
-          sim.walls()[0].contacts == 0 && sim.steps() > 0 &&
-          dot(x, n) - reach > 4 * norm(v) * dt_coarse + 0.5 * norm(g) * dt_coarse * dt_coarse * 16;
+      const double margin = 4 * norm(v) * dt_coarse + 0.5 * norm(g) * dt_coarse * dt_coarse * 16;
+      // Terrain: the distance to the nearest triangle (searched only within reach + margin).
+      const bool flying = bed_contacts() == 0 && sim.steps() > 0 &&
+                          (terrain ? sim.meshes()[0].distance(x, reach + margin) >= reach + margin
+                                   : dot(x, n) - reach > margin);
       const double want = flying ? dt_coarse : dt_fine;
       if (want != sim.dt() && sim.steps() > 0) {
         const double old = sim.dt();
         // (A clump's inert member pairs carry ~1e-9 N: the bed is the only force but gravity.)
-        if (sim.walls()[0].contacts == 0 &&
+        if (bed_contacts() == 0 &&
             (b.kind == RockfallBlockKind::Clump || sim.touching_contacts() == 0)) {
           const Vec3 dv = g * (0.5 * (old - want));
           Scene& sc = sim.scene();
@@ -157,6 +161,11 @@ std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
         status = "stopped_by_probe";
         break;
       }
+      // Off the terrain's edge: falling below its lowest point, nothing more to meet.
+      if (terrain && flying && x.z < sim.meshes()[0].bounds_min().z - 2 * reach) {
+        status = "left_terrain";
+        break;
+      }
     }
   } catch (const std::exception& e) {
     status = "failed";
@@ -167,10 +176,62 @@ std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
   return status;
 }
 
+// Speed at the start so that a fall of drop_height ends at incident_speed (0: free fall).
+double start_speed(const RockfallSpec& s) {
+  if (!(s.incident_speed > 0)) return 0;
+  const double v2 = s.incident_speed * s.incident_speed - 2 * s.gravity * s.drop_height;
+  if (v2 < 0)
+    throw SceneError("rockfall: incident speed " + std::to_string(s.incident_speed) +
+                     " m/s is below the free-fall speed from the drop height");
+  return std::sqrt(v2);
+}
+
+// Terrain: the block's lowest point drop_height above the terrain point under the release; the
+// bed normal (for the probe's normal/tangential split) is the area-weighted mean normal of the
+// triangles around that point (within two bounding radii or two grid cells, horizontally).
+RockfallSetup terrain_setup(const RockfallSpec& s) {
+  MeshWall m = s.terrain;
+  m.contact = s.bedrock;
+  if (!m.prepared()) m.prepare();
+  RockfallSetup u;
+  double zg = 0;
+  const long hit = m.vertical_hit(s.release_x, s.release_y, zg);
+  if (hit < 0)
+    throw SceneError("rockfall: the release point (" + std::to_string(s.release_x) + ", " +
+                     std::to_string(s.release_y) + ") m is not above the terrain (x " +
+                     std::to_string(m.bounds_min().x) + ".." + std::to_string(m.bounds_max().x) +
+                     ", y " + std::to_string(m.bounds_min().y) + ".." +
+                     std::to_string(m.bounds_max().y) + " m)");
+  u.ground = {s.release_x, s.release_y, zg};
+  const double R = std::max(2 * bounding_radius(s.block), 2 * m.cell_size());
+  Vec3 nsum;
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    const Vec3 mid = (a + b + c) / 3.0;
+    if (std::hypot(mid.x - s.release_x, mid.y - s.release_y) > R) continue;
+    Vec3 an = cross(b - a, c - a); // twice the area times the normal
+    if (an.z < 0) an = -an;
+    nsum += an;
+  }
+  u.normal = norm(nsum) > 0 ? normalized(nsum) : m.normals()[std::size_t(hit)];
+  if (u.normal.z < 0) u.normal = -u.normal;
+  const Quat q = normalized(s.orientation);
+  u.start = {s.release_x, s.release_y, zg + s.drop_height - lowest_along(s.block, q, {0, 0, 1})};
+  u.fall_distance = s.drop_height;
+  u.velocity = s.throw_velocity + Vec3{0, 0, -start_speed(s)};
+  for (const auto& mem : s.block.spheres) {
+    const Vec3 p = u.start + rotate(q, mem.offset);
+    if (m.distance(p, mem.radius) < mem.radius)
+      throw SceneError("rockfall: the block starts touching the terrain (raise [drop] height)");
+  }
+  return u;
+}
+
 } // namespace
 
 RockfallSetup rockfall_setup(const RockfallSpec& s) {
   check(s);
+  if (s.has_terrain()) return terrain_setup(s);
   RockfallSetup u;
   // The block falls vertically; the bed is tilted by 90 deg - incident angle about y, so the
   // fall meets it at the incident angle (thesis Table 1 angles are measured from the surface).
@@ -182,15 +243,7 @@ RockfallSetup rockfall_setup(const RockfallSpec& s) {
   u.fall_distance = s.drop_height;
   const double z = s.drop_height - lowest_along(s.block, q, u.normal) / u.normal.z;
   u.start = {0, 0, z};
-  double v0 = 0;
-  if (s.incident_speed > 0) {
-    const double v2 = s.incident_speed * s.incident_speed - 2 * s.gravity * s.drop_height;
-    if (v2 < 0)
-      throw SceneError("rockfall: incident speed " + std::to_string(s.incident_speed) +
-                       " m/s is below the free-fall speed from the drop height");
-    v0 = std::sqrt(v2);
-  }
-  u.velocity = {0, 0, -v0};
+  u.velocity = {0, 0, -start_speed(s)};
   return u;
 }
 
@@ -247,15 +300,25 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
     break;
   }
   }
-  Wall bed;
-  bed.name = "bedrock";
-  bed.shape = WallShape::Plane;
-  bed.point = {0, 0, 0};
-  bed.normal = u.normal;
-  bed.contact = spec.bedrock;
-  scene.walls.push_back(bed);
+  const bool terrain = spec.has_terrain();
+  if (terrain) {
+    MeshWall m = spec.terrain;
+    m.name = "terrain";
+    m.contact = spec.bedrock;
+    scene.meshes.push_back(std::move(m));
+  } else {
+    Wall bed;
+    bed.name = "bedrock";
+    bed.shape = WallShape::Plane;
+    bed.point = {0, 0, 0};
+    bed.normal = u.normal;
+    bed.contact = spec.bedrock;
+    scene.walls.push_back(bed);
+  }
 
   Simulation sim(std::move(scene));
+  if (terrain && !out.dir.empty()) // for ParaView / the render layer, beside particles.pvd
+    write_mesh_vtp(sim.meshes()[0], (std::filesystem::path(out.dir) / "terrain.vtp").string());
   // Resolve a single-member bed contact, t_c = pi sqrt(m / k_n^w), with contact_steps steps
   // (the restitution error of a leapfrog spring-dashpot falls with dt / t_c), unless the
   // engine's own critical step is already finer.
@@ -275,12 +338,14 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
 
   RockfallProbeOptions po;
   po.wall = 0;
+  po.mesh = terrain ? 0 : -1;
   po.normal = u.normal;
   po.gravity = {0, 0, -spec.gravity};
   // E_b = 0 at the level of the first contact: the start is a fall of drop_height above it.
   po.reference_potential = sim.ledger().potential - mass * spec.gravity * u.fall_distance;
   po.max_impacts = spec.max_impacts;
-  po.region_half = 0.5 * spec.region_lengths * body.equivalent_length;
+  // On a terrain the run-out is the point: no region limit (duration, rest, max_impacts).
+  po.region_half = terrain ? 0 : 0.5 * spec.region_lengths * body.equivalent_length;
   po.rest_speed = spec.rest_speed;
   std::vector<std::unique_ptr<Probe>> probes;
   probes.push_back(make_rockfall_probe(body, po));
@@ -316,6 +381,38 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
                                {"mu", spec.bedrock.mu},
                                {"alpha_n", spec.bedrock.beta_n},
                                {"alpha_s", spec.bedrock.beta_s}}}};
+  if (terrain) {
+    const MeshWall& m = sim.meshes()[0];
+    const Particles& P = sim.particles();
+    Vec3 x;
+    if (body.clump >= 0) {
+      x = sim.clumps().pos[std::size_t(body.clump)];
+    } else {
+      for (auto i : body.particles)
+        x += P.pos[i] * (P.mass[i] / mass);
+    }
+    std::uint64_t overflow = 0;
+    for (const auto& mc : sim.mesh_contacts())
+      overflow += mc.overflow;
+    result.summary["terrain"] = {
+        {"source", spec.terrain_source},
+        {"triangles", m.triangles.size()},
+        {"vertices", m.vertices.size()},
+        {"degenerate_removed", m.removed_triangles()},
+        {"bounds_min", {m.bounds_min().x, m.bounds_min().y, m.bounds_min().z}},
+        {"bounds_max", {m.bounds_max().x, m.bounds_max().y, m.bounds_max().z}},
+        {"grid_cell", m.cell_size()},
+        {"merge_angle_deg", m.merge_angle_deg},
+        {"release", {spec.release_x, spec.release_y}},
+        {"ground_under_release", {u.ground.x, u.ground.y, u.ground.z}},
+        {"local_normal", {u.normal.x, u.normal.y, u.normal.z}},
+        {"final_position", {x.x, x.y, x.z}},
+        {"travel_horizontal", std::hypot(x.x - u.start.x, x.y - u.start.y)},
+        {"drop_vertical", u.start.z - x.z},
+        {"contacts_over_slot_limit", overflow},
+        {"mesh_stage_seconds", sim.stage_times().meshes},
+        {"export", out.dir.empty() ? "" : "terrain.vtp"}};
+  }
   result.wall_seconds = o.wall_seconds;
   result.steps = sim.steps();
   return result;

@@ -9,6 +9,7 @@
 
 #include "body/clump_builder.hpp"
 #include "bond/bond.hpp"
+#include "boundary/mesh_wall.hpp"
 #include "core/material.hpp"
 #include "core/quat.hpp"
 
@@ -56,6 +57,16 @@ struct RockfallSpec {
   double time_step = 0;       // s; 0: t_c / contact_steps (see below), at most the safety step
   double contact_steps = 200; // steps per single-member bed contact t_c = pi sqrt(m / k_n^w)
   int threads = 0;            // OpenMP threads; 0: runtime default
+
+  // Terrain bedrock (instead of the plane): a triangle mesh (vertices, triangles, merge angle;
+  // its contact parameters are `bedrock`). The block is released with its lowest point
+  // drop_height above the terrain point under (release_x, release_y), with `throw_velocity`
+  // (plus the incident_speed rule's downward speed); incident_angle does not apply.
+  MeshWall terrain;
+  std::string terrain_source;
+  double release_x = 0, release_y = 0; // m
+  Vec3 throw_velocity;                 // m/s
+  bool has_terrain() const { return !terrain.triangles.empty(); }
 };
 
 // Drop geometry derived from the spec: the bedrock normal and the block's start.
@@ -64,6 +75,7 @@ struct RockfallSetup {
   Vec3 start;           // initial centre of mass
   Vec3 velocity;        // initial velocity
   double fall_distance; // vertical distance to the first contact
+  Vec3 ground;          // terrain: the surface point under the release (plane: the origin)
 };
 RockfallSetup rockfall_setup(const RockfallSpec& s);
 

@@ -46,7 +46,8 @@ RockfallSample RockfallProbe::sample(const Simulation& sim) const {
   s.eb = L.potential - opt_.reference_potential;
   s.ef = L.dissipated();
   s.total = s.ek + s.es + s.eb + s.ef - L.wall_work;
-  s.contacts = sim.walls()[opt_.wall].contacts;
+  s.contacts = opt_.mesh >= 0 ? sim.meshes()[std::size_t(opt_.mesh)].contacts
+                              : sim.walls()[opt_.wall].contacts;
   return s;
 }
 

@@ -30,6 +30,7 @@ struct RockfallBody {
 
 struct RockfallProbeOptions {
   std::size_t wall = 0;
+  long mesh = -1;       // >= 0: the bedrock is this mesh wall (terrain), not walls()[wall]
   Vec3 normal{0, 0, 1}; // bedrock normal
   Vec3 gravity{0, 0, -9.81};
   double reference_potential = 0; // ledger potential at the first-contact level (E_b = 0)

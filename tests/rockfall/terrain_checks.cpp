@@ -1,0 +1,173 @@
+// Rockfall lab on a triangle-mesh terrain (engine/boundary/mesh_wall.hpp, geometry/terrain.hpp):
+// (a) a sphere dropped on two triangles forming a plane = the plane wall; (d) the energy ledger
+// closes on the synthetic slope; (e) 1 and 2 threads identical; the sample scenario end to end.
+#include "geometry/terrain.hpp"
+#include "lab/rockfall.hpp"
+#include "scenario/rockfall_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace {
+
+using namespace rl;
+
+RockfallSpec sphere_spec(double beta_n, double beta_s, double mu) {
+  RockfallSpec s;
+  RockfallBlock b;
+  b.kind = RockfallBlockKind::Clump;
+  b.volume = 0.099 * 0.099 * 0.099;
+  const double r = std::cbrt(3 * b.volume / (4 * M_PI));
+  b.spheres = {{Vec3{}, r}};
+  b.inertia_per_density = Vec3{1, 1, 1} * (0.4 * b.volume * r * r);
+  s.block = equivalent_sphere(b);
+  s.bedrock.kn = 4.6e8;
+  s.bedrock.ks = 1.0e8;
+  s.bedrock.mu = mu;
+  s.bedrock.beta_n = beta_n;
+  s.bedrock.beta_s = beta_s;
+  s.max_impacts = 1;
+  return s;
+}
+
+// Two triangles, the square [-1, 1]^2 at z = 0: its diagonal runs through the impact point.
+MeshWall two_triangles() {
+  MeshWall m;
+  m.vertices = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+MeshWall sample_terrain() {
+  const geom::TriMesh t = geom::load_terrain(ROCKLAB_SAMPLES "/terrain/slope35.ply");
+  MeshWall m;
+  for (const auto& v : t.vertices)
+    m.vertices.push_back({v.x(), v.y(), v.z()});
+  for (const auto& f : t.faces)
+    m.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
+  return m;
+}
+
+const nlohmann::json& first_impact(const nlohmann::json& summary) {
+  return summary["results"]["rockfall"]["impacts"][0];
+}
+
+// (a) Same restitution, contact duration and energies as the plane wall, to round-off.
+TEST(RockfallTerrain, TwoTrianglePlaneMatchesThePlaneWall) {
+  for (double zeta : {0.0, 0.09}) {
+    RockfallSpec plane = sphere_spec(zeta, 0.14, 0.6);
+    RockfallSpec mesh = plane;
+    mesh.terrain = two_triangles();
+    const auto p = run_rockfall(plane), m = run_rockfall(mesh);
+    const auto &ip = first_impact(p.summary), &im = first_impact(m.summary);
+    ASSERT_TRUE(ip["complete"].get<bool>());
+    ASSERT_TRUE(im["complete"].get<bool>());
+    for (const char* k : {"e_normal", "Rn_E", "contact_duration", "incident_speed"}) {
+      const double a = ip[k].get<double>(), b = im[k].get<double>();
+      EXPECT_NEAR(b / a, 1.0, 1e-9) << k << " zeta " << zeta << ": plane " << a << " mesh " << b;
+      std::printf("zeta %.2f %s: plane %.9g mesh %.9g (rel %.1e)\n", zeta, k, a, b, b / a - 1);
+    }
+    EXPECT_NEAR(im["Rt_E"].get<double>(), ip["Rt_E"].get<double>(), 1e-9);
+    EXPECT_EQ(m.summary["terrain"]["contacts_over_slot_limit"].get<int>(), 0);
+    if (zeta > 0) {
+      const double e = std::exp(-M_PI * zeta / std::sqrt(1 - zeta * zeta));
+      EXPECT_NEAR(im["e_normal"].get<double>() / e, 1.0, 5e-3);
+    }
+  }
+}
+
+// The lobed clump of engine_checks.cpp (friction, damping, rotation) thrown onto the slope.
+RockfallSpec lobed_on_terrain(int threads, double duration) {
+  RockfallSpec s;
+  RockfallBlock& b = s.block;
+  b.kind = RockfallBlockKind::Clump;
+  b.spheres = {{{-0.025, 0, 0}, 0.035}, {{0.03, 0.004, 0.002}, 0.03}, {{0, 0.02, -0.01}, 0.025}};
+  b.volume = 0.099 * 0.099 * 0.099 * 0.6;
+  b.inertia_per_density = Vec3{0.4, 0.9, 1.0} * (b.volume * 0.04 * 0.04);
+  s.orientation = normalized(Quat{0.95, 0.1, 0.2, 0.05});
+  s.bedrock.kn = 4.6e8;
+  s.bedrock.ks = 1.0e8;
+  s.bedrock.mu = 0.6;
+  s.bedrock.beta_n = 0.09;
+  s.bedrock.beta_s = 0.14;
+  s.terrain = sample_terrain();
+  s.release_x = 3.0, s.release_y = 4.0;
+  s.drop_height = 0.3;
+  s.throw_velocity = {1.5, 0.2, 0};
+  s.duration = duration;
+  s.threads = threads;
+  return s;
+}
+
+// (d) Eq. 4 closes on the terrain within the plane-wall test's bound (1e-3 W_0), over bounces,
+// rolling and sliding across thousands of triangle edges.
+TEST(RockfallTerrain, LedgerClosesOnTheSlope) {
+  const auto o = run_rockfall(lobed_on_terrain(0, 1.0));
+  const auto& r = o.summary["results"]["rockfall"];
+  ASSERT_GE(r["impacts"].size(), 1u);
+  EXPECT_LT(r["ledger_closure_relative_to_W0"].get<double>(), 1e-3);
+  const auto& t = o.summary["terrain"];
+  std::printf("terrain ledger max %.2e W0, %zu impacts, travel %.2f m, %llu steps, mesh stage "
+              "%.3f s\n",
+              r["ledger_closure_relative_to_W0"].get<double>(), r["impacts"].size(),
+              t["travel_horizontal"].get<double>(), (unsigned long long)o.steps,
+              t["mesh_stage_seconds"].get<double>());
+  EXPECT_GT(t["travel_horizontal"].get<double>(), 1.0); // it ran down the slope
+  EXPECT_EQ(t["contacts_over_slot_limit"].get<int>(), 0);
+}
+
+// (e) Bit-identical results with 1 and 2 threads.
+TEST(RockfallTerrain, IdenticalAcrossThreadCounts) {
+  const auto a = run_rockfall(lobed_on_terrain(1, 0.6));
+  const auto b = run_rockfall(lobed_on_terrain(2, 0.6));
+  EXPECT_EQ(a.summary["results"]["rockfall"].dump(), b.summary["results"]["rockfall"].dump());
+  EXPECT_EQ(a.summary["terrain"]["final_position"].dump(),
+            b.summary["terrain"]["final_position"].dump());
+}
+
+// The sample scenario: terrain keys, the block released above the slope, the usual outputs and
+// the exported terrain.
+TEST(RockfallTerrain, SampleScenarioWritesItsOutputs) {
+  namespace fs = std::filesystem;
+  RockfallScenario sc = load_rockfall_scenario(ROCKLAB_SAMPLES "/rockfall/slope_terrain.toml");
+  ASSERT_TRUE(sc.terrain.enabled);
+  sc.spec.duration = 0.5;
+  const fs::path dir = fs::temp_directory_path() / "rocklab_terrain_sample";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  RockfallOutput out;
+  out.dir = dir.string();
+  out.snapshot_interval = 0.25;
+  const nlohmann::json j = run_rockfall_scenario(sc, out);
+  EXPECT_EQ(j["terrain"]["triangles"].get<int>(), 10000);
+  EXPECT_EQ(j["block_build"]["terrain"]["triangles"].get<int>(), 10000);
+  for (const char* f : {"history.csv", "particles.pvd", "terrain.vtp"})
+    EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
+  EXPECT_GE(j["results"]["rockfall"]["impacts"].size(), 1u);
+  fs::remove_all(dir);
+}
+
+TEST(RockfallTerrain, ScenarioKeysAreChecked) {
+  auto fails = [](const std::string& text, const std::string& what) {
+    try {
+      parse_rockfall_scenario(text, ROCKLAB_SAMPLES "/rockfall/x.toml");
+    } catch (const std::exception& e) {
+      return std::string(e.what()).find(what) != std::string::npos;
+    }
+    return false;
+  };
+  const std::string mesh = "[block]\nmesh = \"../stones/low_res_AAA.ply\"\n";
+  EXPECT_TRUE(fails(mesh + "[drop]\nrelease = [1, 2]\n", "needs a terrain"));
+  EXPECT_TRUE(fails(mesh + "[bedrock]\nscale = 2\n", "needs a terrain 'mesh'"));
+  EXPECT_TRUE(fails(mesh + "[bedrock]\nmesh = \"nope.stl\"\n", "terrain mesh file not found"));
+  EXPECT_TRUE(fails(mesh + "[bedrock]\nmesh = \"../terrain/slope35.ply\"\n[drop]\n"
+                           "incident_angle = 60\n",
+                    "does not apply to a terrain"));
+  EXPECT_TRUE(
+      fails(mesh + "[bedrock]\nmesh = \"../terrain/slope35.ply\"\noffset = [1, 2]\n", "[x, y, z]"));
+}
+
+} // namespace
