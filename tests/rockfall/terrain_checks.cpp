@@ -150,6 +150,23 @@ TEST(RockfallTerrain, SampleScenarioWritesItsOutputs) {
   fs::remove_all(dir);
 }
 
+// The committed sample is what the documented generator writes (float32 in the PLY).
+TEST(RockfallTerrain, SampleTerrainIsTheGeneratorsOutput) {
+  const geom::TriMesh g = geom::synthetic_slope({});
+  const geom::TriMesh f = geom::load_terrain(ROCKLAB_SAMPLES "/terrain/slope35.ply");
+  ASSERT_EQ(g.faces.size(), 10000u);
+  ASSERT_EQ(f.vertices.size(), g.vertices.size());
+  ASSERT_EQ(f.faces.size(), g.faces.size());
+  double dmax = 0;
+  for (std::size_t i = 0; i < g.vertices.size(); ++i)
+    dmax = std::max(dmax, (f.vertices[i] - g.vertices[i].cast<float>().cast<double>()).norm());
+  EXPECT_EQ(dmax, 0.0);
+  // The profile: 35 deg up the slope (x = 1..9 m, away from the fillet), flat on the apron.
+  EXPECT_NEAR(geom::synthetic_profile({}, 1) - geom::synthetic_profile({}, 9),
+              8 * std::tan(35 * M_PI / 180), 1e-3);
+  EXPECT_LT(geom::synthetic_profile({}, 22), 1e-3);
+}
+
 TEST(RockfallTerrain, ScenarioKeysAreChecked) {
   auto fails = [](const std::string& text, const std::string& what) {
     try {
