@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 using namespace rl;
@@ -141,6 +142,9 @@ TEST(MeshWall, InclineRollsLikeThePlaneWall) {
   EXPECT_LT(std::abs(m.a / p.a - 1), 1e-9) << "mesh " << m.a << " plane " << p.a;
   EXPECT_LT(m.max_dfn, 1e-9);
   EXPECT_EQ(m.max_contacts, 1);
+  std::printf("a: analytic %.6f plane %.6f (%+.1e) mesh %.6f (%+.1e), mesh/plane - 1 = %.1e, max "
+              "|dFn|/Fn %.1e\n",
+              a, p.a, p.a / a - 1, m.a, m.a / a - 1, m.a / p.a - 1, m.max_dfn);
 }
 
 TEST(MeshWall, InclineSlidesLikeThePlaneWall) {
@@ -152,6 +156,9 @@ TEST(MeshWall, InclineSlidesLikeThePlaneWall) {
   EXPECT_LT(std::abs(m.a / p.a - 1), 1e-9) << "mesh " << m.a << " plane " << p.a;
   EXPECT_LT(m.max_dfn, 1e-9);
   EXPECT_EQ(m.max_contacts, 1);
+  std::printf("a: analytic %.6f plane %.6f (%+.1e) mesh %.6f (%+.1e), mesh/plane - 1 = %.1e, max "
+              "|dFn|/Fn %.1e\n",
+              a, p.a, p.a / a - 1, m.a, m.a / a - 1, m.a / p.a - 1, m.max_dfn);
 }
 
 namespace {

@@ -1,6 +1,7 @@
 // Rockfall lab on a triangle-mesh terrain (engine/boundary/mesh_wall.hpp, geometry/terrain.hpp):
 // (a) a sphere dropped on two triangles forming a plane = the plane wall; (d) the energy ledger
 // closes on the synthetic slope; (e) 1 and 2 threads identical; the sample scenario end to end.
+#include "core/simulation.hpp"
 #include "geometry/terrain.hpp"
 #include "lab/rockfall.hpp"
 #include "scenario/rockfall_scenario.hpp"
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 namespace {
@@ -188,3 +190,59 @@ TEST(RockfallTerrain, ScenarioKeysAreChecked) {
 }
 
 } // namespace
+
+// Cost of the mesh wall against the plane wall (extended: timing, prints its figures). 400
+// spheres resting on a plane wall, on a triangulated plane of 1,800 triangles (edge 0.1 m, twice
+// the radius) and of 28,800 (edge 0.025 m); one thread, CPU time per step of the whole step.
+TEST(ExtendedTerrain, CostPerStepAgainstThePlaneWall) {
+  namespace rr = rl;
+  double plane = 0;
+  for (int kind = 0; kind < 3; ++kind) {
+    rr::Scene s;
+    rr::Material m;
+    m.name = "rock";
+    m.density = 2650, m.kn = 1e6, m.ks = 5e5, m.friction = 0.3;
+    s.materials.push_back(m);
+    s.options.safety_factor = 0.2;
+    s.options.threads = 1;
+    const double r = 0.05;
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 20; ++j)
+        s.particles.add({0.313 + 0.11 * i, 0.307 + 0.11 * j, r - 1.3e-5}, r, 2650, 0, 3);
+    rr::ContactParams p;
+    p.kn = 1e6, p.ks = 5e5, p.mu = 0.3, p.beta_n = 0.3;
+    if (kind == 0) {
+      rr::Wall w;
+      w.contact = p;
+      s.walls.push_back(w);
+    } else {
+      rr::MeshWall w;
+      const double h = kind == 1 ? 0.1 : 0.025;
+      const int n = int(std::lround(3.0 / h));
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+          w.vertices.push_back({i * h, j * h, 0});
+      auto id = [&](int a, int b) { return std::uint32_t(b * (n + 1) + a); };
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          w.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+          w.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+      w.contact = p;
+      s.meshes.push_back(w);
+    }
+    rr::Simulation sim(std::move(s));
+    const int steps = 5000;
+    const std::clock_t c0 = std::clock();
+    sim.run_steps(steps);
+    const double us = 1e6 * double(std::clock() - c0) / CLOCKS_PER_SEC / steps;
+    if (kind == 0) plane = us;
+    const int contacts = kind == 0 ? sim.walls()[0].contacts : sim.meshes()[0].contacts;
+    std::printf("400 spheres on %-26s: %.1f us CPU per step (%.2fx the plane), %d contacts\n",
+                kind == 0   ? "a plane wall"
+                : kind == 1 ? "1,800 triangles (0.1 m)"
+                            : "28,800 triangles (0.025 m)",
+                us, us / plane, contacts);
+    EXPECT_EQ(contacts, 400);
+  }
+}
