@@ -13,8 +13,10 @@ namespace rl::geom {
 
 TriMesh load_terrain(const std::string& path, const TerrainImportOptions& opt) {
   TriMesh m = load_mesh(path, opt.scale);
-  for (auto& v : m.vertices)
+  for (auto& v : m.vertices) {
+    if (opt.y_up) v = Eigen::Vector3d(v.x(), -v.z(), v.y()); // +90 deg about x: +y -> +z
     v += opt.offset;
+  }
   if (opt.orient_up)
     for (auto& f : m.faces) {
       const Eigen::Vector3d n =

@@ -11,6 +11,8 @@
 namespace rl::geom {
 
 struct TerrainImportOptions {
+  bool y_up = false;                  // the file's up axis is +y (many OBJ/glTF scans): turned
+                                      // to +z first, (x, y, z) -> (x, -z, y)
   double scale = 1.0;                 // file units -> m (applied first)
   Eigen::Vector3d offset = {0, 0, 0}; // m, added after scaling
   bool orient_up = true;              // flip triangles whose normal points down

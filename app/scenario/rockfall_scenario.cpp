@@ -90,9 +90,10 @@ void read_bedrock(Table& t, RockfallScenario& s, const std::filesystem::path& ba
     if (!std::filesystem::is_regular_file(tr.path))
       t.fail(*t.node("mesh"), "terrain mesh file not found: " + tr.path);
   }
-  for (const char* k : {"scale", "offset", "merge_angle"})
+  for (const char* k : {"scale", "offset", "merge_angle", "up"})
     if (t.has(k) && !tr.enabled)
       t.fail(*t.node(k), std::string("'") + k + "' in [bedrock] needs a terrain 'mesh'");
+  tr.y_up = t.choice("up", "z", {"z", "y"}) == "y";
   tr.scale = t.positive("scale", 1.0);
   const std::vector<double> off = t.numbers("offset");
   if (!off.empty()) {
@@ -367,6 +368,7 @@ nlohmann::json build_block(RockfallScenario& s) {
   if (s.terrain.enabled && !s.spec.has_terrain()) {
     const auto t1 = std::chrono::steady_clock::now();
     geom::TerrainImportOptions to;
+    to.y_up = s.terrain.y_up;
     to.scale = s.terrain.scale;
     to.offset = {s.terrain.offset.x, s.terrain.offset.y, s.terrain.offset.z};
     const geom::TriMesh tm = geom::load_terrain(s.terrain.path, to);

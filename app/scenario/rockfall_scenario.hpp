@@ -44,6 +44,7 @@ struct RockfallField {
 struct RockfallTerrainRequest {
   bool enabled = false;
   std::string path;        // resolved against the scenario
+  bool y_up = false;       // up = "y": the file's up axis is +y
   double scale = 1.0;      // file units -> m
   Vec3 offset;             // m, after scaling
   double merge_angle = 10; // deg (engine/boundary/mesh_wall.hpp, rule 3)

@@ -163,6 +163,24 @@ TEST(RockfallTerrain, SampleTerrainIsTheGeneratorsOutput) {
   for (std::size_t i = 0; i < g.vertices.size(); ++i)
     dmax = std::max(dmax, (f.vertices[i] - g.vertices[i].cast<float>().cast<double>()).norm());
   EXPECT_EQ(dmax, 0.0);
+  // A y-up copy of it (written as OBJ) imports to the same terrain with up = "y".
+  geom::TriMesh yup = g;
+  for (auto& v : yup.vertices)
+    v = Eigen::Vector3d(v.x(), v.z(), -v.y());
+  const auto obj = std::filesystem::temp_directory_path() / "rocklab_terrain_yup.obj";
+  geom::write_terrain(yup, obj.string());
+  geom::TerrainImportOptions yo;
+  yo.y_up = true;
+  const geom::TriMesh back = geom::load_terrain(obj.string(), yo);
+  ASSERT_EQ(back.faces.size(), g.faces.size());
+  double dy = 0; // face by face (the importer may renumber vertices); OBJ keeps 9 digits
+  for (std::size_t f = 0; f < g.faces.size(); ++f)
+    for (int c = 0; c < 3; ++c)
+      dy = std::max(dy, (back.vertices[std::size_t(back.faces[f][c])] -
+                         g.vertices[std::size_t(g.faces[f][c])])
+                            .norm());
+  EXPECT_LT(dy, 1e-6);
+  std::filesystem::remove(obj);
   // The profile: 35 deg up the slope (x = 1..9 m, away from the fillet), flat on the apron.
   EXPECT_NEAR(geom::synthetic_profile({}, 1) - geom::synthetic_profile({}, 9),
               8 * std::tan(35 * M_PI / 180), 1e-3);
