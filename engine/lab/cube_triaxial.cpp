@@ -71,10 +71,8 @@ std::uint64_t raise_intermediate_stress(Simulation& sim, const TriaxialSpec& spe
     n = std::uint64_t(std::ceil((s2 - s3) / (Ec * axial_strain_per_step(spec, sim))));
     n = std::max<std::uint64_t>(n, 1);
   }
-  for (std::size_t w : {kXm, kXp})
-    triaxial_lab::servo_to(W[w], s3, sim);
-  for (std::size_t w : {kBottom, kTop, kYm, kYp})
-    triaxial_lab::servo_to(W[w], s3, sim);
+  for (auto& w : W) // the x walls stay at sigma3, the others follow the ramp below
+    triaxial_lab::servo_to(w, s3, sim);
   auto error = [&] {
     double e = 0;
     for (std::size_t w = 0; w < W.size(); ++w)
