@@ -2,6 +2,7 @@
 
 #include "bond/bond_registry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -12,9 +13,8 @@ namespace rl::cli {
 BenchCase granular_dense(std::size_t n, bool quick) {
   BenchCase b;
   b.name = "granular-dense-" + std::to_string(n / 1000) + "k";
-  b.description =
-      std::to_string(n) +
-      " frictional spheres, confined compressed cubic pack (coordination 6), linear contacts, box walls, gravity";
+  b.description = " frictional spheres, confined compressed cubic pack (coordination 6), linear "
+                  "contacts, box walls, gravity"; // prefixed with the count below
   Scene& s = b.scene;
   Material m;
   m.name = "grain";
@@ -30,32 +30,42 @@ BenchCase granular_dense(std::size_t n, bool quick) {
   // coordination 6 inside, as in a dense random pack, the pack at rest under gravity.
   const double r = 1e-3, eps = 1e-4;
   const double d = 2 * r * (1 - eps);
-  const long side = long(std::ceil(std::cbrt(double(n))));
+  // Complete layers only, side x side x layers (within 2% of n: 4,913, 19,683, 79,507, 319,056):
+  // an incomplete top layer leaves the pack unconfined at the top, and it then springs apart
+  // (the 5k case kept 344 touching contacts of ~14,000 after 8,000 steps), so the contacts per
+  // particle, and with them the cost, would differ between the sizes.
+  const long side = std::lround(std::cbrt(double(n)));
+  const long layers = std::max(1L, std::lround(double(n) / double(side * side)));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-1, 1);
-  s.particles.reserve(n);
-  for (long z = 0; z < side && s.particles.size() < n; ++z)
-    for (long y = 0; y < side && s.particles.size() < n; ++y)
-      for (long x = 0; x < side && s.particles.size() < n; ++x)
-        s.particles.add({x * d + r, y * d + r, z * d + r}, r * (1 + 2e-5 * U(rng)), m.density, 0, 3);
-  const double L = (side - 1) * d + 2 * r; // extent of the pack
+  s.particles.reserve(std::size_t(side * side * layers));
+  for (long z = 0; z < layers; ++z)
+    for (long y = 0; y < side; ++y)
+      for (long x = 0; x < side; ++x)
+        s.particles.add({x * d + r, y * d + r, z * d + r}, r * (1 + 2e-5 * U(rng)), m.density, 0,
+                        3);
+  const double extent[3] = {(side - 1) * d + 2 * r, (side - 1) * d + 2 * r,
+                            (layers - 1) * d + 2 * r}; // of the pack, per axis
   for (int ax = 0; ax < 3; ++ax)
     for (int hi = 0; hi < 2; ++hi) {
       Wall w;
       w.name = std::string("box_") + "xyz"[ax] + (hi ? "max" : "min");
       w.point = {};
-      w.point[ax] = hi ? L - eps * r : eps * r; // the outer grains touch the walls too
+      w.point[ax] = hi ? extent[ax] - eps * r : eps * r; // the outer grains touch the walls too
       w.normal = {};
       w.normal[ax] = hi ? -1 : 1;
-      w.area = L * L;
+      w.area = extent[(ax + 1) % 3] * extent[(ax + 2) % 3];
       w.contact.kn = 1e7;
       w.contact.ks = 5e6;
       w.contact.mu = 0.5;
       w.contact.beta_n = 0.05;
       s.walls.push_back(w);
     }
+  b.description = std::to_string(s.particles.size()) + b.description;
   b.warmup_steps = quick ? 50 : 200;
-  b.steps = quick ? 300 : 2000;
+  // Full runs: about 40 M particle-steps per case (20k: 2,000 steps, as in the baseline; 320k:
+  // 200), so that every size costs about the same and the per-particle-step figure compares.
+  b.steps = quick ? 300 : std::max<std::uint64_t>(200, 40'000'000 / n);
   return b;
 }
 
@@ -66,7 +76,7 @@ BenchCase bonded(std::size_t n, bool quick) {
   BenchCase b = granular_dense(n, quick);
   b.name = "bonded-" + std::to_string(n / 1000) + "k";
   b.description =
-      std::to_string(n) +
+      std::to_string(b.scene.particles.size()) +
       " spheres, cubic pack, all lattice neighbours bonded (new_bond), top wall compressing";
   Scene& s = b.scene;
   s.options.gravity = {};
@@ -120,15 +130,29 @@ BenchCase bonded(std::size_t n, bool quick) {
   return b;
 }
 
+namespace {
+constexpr std::size_t kSizes[] = {5000, 20000, 80000, 320000};
+}
+
 std::vector<std::string> bench_case_names() {
-  return {"granular-dense-20k", "granular-dense-5k", "granular-dense-80k", "bonded-20k"};
+  std::vector<std::string> names;
+  for (const char* kind : {"granular-dense-", "bonded-"})
+    for (std::size_t n : kSizes)
+      names.push_back(kind + std::to_string(n / 1000) + "k");
+  return names;
+}
+
+std::vector<std::string> default_bench_cases(bool quick) {
+  if (quick) // under two minutes on the 2-core VM, 1 and 2 threads
+    return {"granular-dense-5k", "granular-dense-20k", "granular-dense-80k", "bonded-20k"};
+  return bench_case_names(); // every size, granular and bonded (320k: minutes)
 }
 
 BenchCase make_bench_case(const std::string& name, bool quick) {
-  if (name == "granular-dense-20k") return granular_dense(20000, quick);
-  if (name == "granular-dense-5k") return granular_dense(5000, quick);
-  if (name == "granular-dense-80k") return granular_dense(80000, quick);
-  if (name == "bonded-20k") return bonded(20000, quick);
+  for (std::size_t n : kSizes) {
+    if (name == "granular-dense-" + std::to_string(n / 1000) + "k") return granular_dense(n, quick);
+    if (name == "bonded-" + std::to_string(n / 1000) + "k") return bonded(n, quick);
+  }
   std::string known;
   for (const auto& n : bench_case_names())
     known += (known.empty() ? "" : ", ") + n;

@@ -14,16 +14,20 @@ struct BenchCase {
   std::uint64_t warmup_steps = 0, steps = 0;
 };
 
-// granular-dense-20k: 20,000 frictional spheres in a confined, compressed simple-cubic pack (every
-// lattice neighbour touching: coordination 6), linear contacts, six box walls, gravity: a dense
-// contact network at rest.
+// granular-dense-20k: ~20,000 frictional spheres (19,683: complete layers) in a confined,
+// compressed simple-cubic pack (every lattice neighbour touching: coordination 6), linear
+// contacts, six box walls, gravity: a dense contact network at rest.
 BenchCase granular_dense(std::size_t n, bool quick);
 
 // bonded-20k: the same pack with every lattice neighbour pair bonded (new bond model, about six
 // bonds per sphere), compressed by the top wall.
 BenchCase bonded(std::size_t n, bool quick);
 
+// granular-dense-{5,20,80,320}k and bonded-{5,20,80,320}k.
 std::vector<std::string> bench_case_names();
+// What `rocklab bench` runs without --case: every case; with --quick, the small ones (5k-80k
+// granular, bonded-20k), short.
+std::vector<std::string> default_bench_cases(bool quick);
 BenchCase make_bench_case(const std::string& name, bool quick);
 
 } // namespace rl::cli

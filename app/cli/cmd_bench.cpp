@@ -1,12 +1,15 @@
-// rocklab bench: particle-steps per second of named cases for 1 and 2 threads, the cost of each
-// stage, and a check that both thread counts give bit-identical states. Writes bench.json and
-// compares with a committed baseline (a drop of more than 10% is flagged).
+// rocklab bench: particle-steps per second of named cases for 1 and 2 threads (wall clock and per
+// CPU-second, CPU ns per particle-step, parallel efficiency), the cost of each stage, peak
+// resident memory and bytes per particle, and a check that both thread counts give bit-identical
+// states. Writes bench.json and compares with a committed baseline per CPU-second (a drop of more
+// than 10% is flagged, exit code 3).
 #include "cli/accuracy_study.hpp"
 #include "cli/bench_cases.hpp"
 #include "cli/commands.hpp"
 #include "core/simulation.hpp"
 
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
@@ -53,6 +56,24 @@ double process_cpu_seconds() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
+// Resident memory from /proc/self/status, bytes: "VmRSS" (now) or "VmHWM" (peak).
+double status_bytes(const char* key) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(f, line))
+    if (line.rfind(k, 0) == 0) return 1024.0 * std::stod(line.substr(k.size())); // kB
+  return 0;
+}
+
+// Resets the peak (VmHWM) to the current resident size (Linux: clear_refs 5). False if refused.
+bool reset_peak_rss() {
+  std::ofstream f("/proc/self/clear_refs");
+  if (!f) return false;
+  f << "5";
+  return bool(f.flush());
+}
+
 std::string cpu_model() {
   std::ifstream f("/proc/cpuinfo");
   std::string line;
@@ -63,7 +84,7 @@ std::string cpu_model() {
 
 int bench_command(const BenchArgs& a) {
   std::vector<std::string> cases = a.cases;
-  if (cases.empty() && !a.accuracy) cases = {"granular-dense-20k"};
+  if (cases.empty() && !a.accuracy) cases = default_bench_cases(a.quick);
   nlohmann::json out;
   out["machine"] = {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()}};
   out["quick"] = a.quick;
@@ -73,14 +94,23 @@ int bench_command(const BenchArgs& a) {
     if (!f) throw std::runtime_error("cannot read baseline " + a.baseline);
     f >> baseline;
   }
-  std::printf("%-22s %7s %8s %14s %14s %8s %8s %8s %8s %8s  %s\n", "case", "threads", "steps",
-              "part-steps/s", "per-cpu-s", "search", "contact", "bonds", "walls", "integr",
-              "identical");
+  // ns/pstep: CPU nanoseconds per particle-step (flat in N if the cost is linear); eff: parallel
+  // efficiency against the 1-thread run (wall-clock rates); peak MB and B/part: resident memory.
+  std::printf("%-20s %3s %6s %11s %11s %8s %5s %8s %7s %7s %7s %7s %7s %7s  %s\n", "case", "thr",
+              "steps", "p-steps/s", "per-cpu-s", "ns/pstep", "eff", "peak MB", "B/part", "search",
+              "contact", "bonds", "walls", "integr", "identical");
   bool regression = false;
+  const bool peak_resets = reset_peak_rss();
+  if (!peak_resets) std::printf("(cannot reset the peak RSS: peak figures are cumulative)\n");
+  out["peak_rss_reset_per_run"] = peak_resets;
   for (const auto& name : cases) {
     std::uint64_t ref_hash = 0;
+    double ref_pss = 0;
     for (int t = 1; t <= a.max_threads; ++t) {
+      malloc_trim(0); // hand the previous run's freed memory back, so RSS starts from this run
+      const double rss_before = status_bytes("VmRSS");
       BenchCase bc = make_bench_case(name, a.quick);
+      reset_peak_rss(); // the builder's scratch (bond grid) is gone; the scene's arrays stay
       bc.scene.options.threads = t;
       omp_set_num_threads(t);
       Simulation sim(std::move(bc.scene));
@@ -92,28 +122,40 @@ int bench_command(const BenchArgs& a) {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double cpu = process_cpu_seconds() - c0;
+      const double peak = status_bytes("VmHWM");
+      const double n_part = double(sim.particles().size());
+      const double bytes_per_particle = (peak - rss_before) / n_part;
       StageTimes st = sim.stage_times();
       st.search -= before.search, st.contacts -= before.contacts, st.bonds -= before.bonds,
-          st.walls -= before.walls, st.integrate -= before.integrate;
-      const double pss = double(sim.particles().size()) * double(bc.steps) / wall;
+          st.walls -= before.walls, st.integrate -= before.integrate, st.clumps -= before.clumps;
+      const double pss = n_part * double(bc.steps) / wall;
       // Per core of CPU time actually used: meaningful on a shared, noisy machine.
-      const double pss_cpu = double(sim.particles().size()) * double(bc.steps) / cpu;
+      const double pss_cpu = n_part * double(bc.steps) / cpu;
+      const double ns_per_pstep = 1e9 / pss_cpu;
       const std::uint64_t h = state_hash(sim);
-      if (t == 1) ref_hash = h;
+      if (t == 1) ref_hash = h, ref_pss = pss;
+      const double efficiency = ref_pss > 0 ? pss / (t * ref_pss) : 0;
       const bool same = h == ref_hash;
-      std::printf("%-22s %7d %8llu %14.4g %14.4g %7.1f%% %7.1f%% %7.1f%% %7.1f%% %7.1f%%  %s\n",
-                  name.c_str(), t, (unsigned long long)bc.steps, pss, pss_cpu,
-                  100 * st.search / wall, 100 * st.contacts / wall, 100 * st.bonds / wall,
-                  100 * st.walls / wall, 100 * st.integrate / wall, same ? "yes" : "NO");
+      std::printf("%-20s %3d %6llu %11.4g %11.4g %8.1f %4.0f%% %8.1f %7.0f %6.1f%% %6.1f%% %6.1f%% "
+                  "%6.1f%% %6.1f%%  %s\n",
+                  name.c_str(), t, (unsigned long long)bc.steps, pss, pss_cpu, ns_per_pstep,
+                  100 * efficiency, peak / 1048576.0, bytes_per_particle, 100 * st.search / wall,
+                  100 * st.contacts / wall, 100 * st.bonds / wall, 100 * st.walls / wall,
+                  100 * st.integrate / wall, same ? "yes" : "NO");
       nlohmann::json r = {{"case", name},
                           {"description", bc.description},
                           {"threads", t},
                           {"particles", sim.particles().size()},
+                          {"bonds", sim.bonds().size()},
                           {"steps", bc.steps},
                           {"wall_seconds", wall},
                           {"particle_steps_per_second", pss},
                           {"particle_steps_per_cpu_second", pss_cpu},
+                          {"cpu_ns_per_particle_step", ns_per_pstep},
+                          {"parallel_efficiency", efficiency},
                           {"cpu_seconds", cpu},
+                          {"peak_rss_bytes", peak},
+                          {"bytes_per_particle", bytes_per_particle},
                           {"touching_contacts", sim.touching_contacts()},
                           {"neighbour_rebuilds", sim.rebuilds()},
                           {"time_step", sim.dt()},
@@ -122,17 +164,24 @@ int bench_command(const BenchArgs& a) {
                             {"contacts", st.contacts},
                             {"bonds", st.bonds},
                             {"walls", st.walls},
-                            {"integrate", st.integrate}}},
+                            {"integrate", st.integrate},
+                            {"clumps", st.clumps}}},
                           {"state_hash", h},
                           {"identical_to_1_thread", same}};
       if (baseline.contains("results")) {
         for (const auto& b : baseline["results"]) {
           if (b["case"] == name && b["threads"] == t && b["quick"] == a.quick) {
-            const double ratio = pss / b["particle_steps_per_second"].get<double>();
+            // Compared per CPU-second (the machine is shared: wall-clock rates move with its
+            // load; CPU time much less), wall clock as well for the record.
+            const bool has_cpu = b.contains("particle_steps_per_cpu_second");
+            const double ratio = has_cpu
+                                     ? pss_cpu / b["particle_steps_per_cpu_second"].get<double>()
+                                     : pss / b["particle_steps_per_second"].get<double>();
             r["vs_baseline"] = ratio;
+            r["vs_baseline_wall"] = pss / b["particle_steps_per_second"].get<double>();
             if (ratio < 0.9) {
               regression = true;
-              std::printf("  regression: %.0f%% of the baseline\n", 100 * ratio);
+              std::printf("  regression: %.0f%% of the baseline (per CPU-second)\n", 100 * ratio);
             }
           }
         }
@@ -157,9 +206,12 @@ void register_bench(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("bench", "Benchmark named cases (particle-steps per second, stage costs)");
   cmd->add_flag("--quick", args->quick, "Short runs (under two minutes in all)");
-  cmd->add_option(
-      "--case", args->cases,
-      "Case name (repeatable): granular-dense-20k, granular-dense-5k, granular-dense-80k, bonded-20k");
+  std::string names;
+  for (const auto& n : bench_case_names())
+    names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--case", args->cases,
+                  "Case name (repeatable): " + names +
+                      ". Default: all of them; with --quick, 5k-80k granular and bonded-20k");
   cmd->add_option("--out", args->out, "Where to write bench.json");
   cmd->add_option("--baseline", args->baseline, "A bench.json to compare with (flags drops > 10%)");
   cmd->add_option("--max-threads", args->max_threads, "Run with 1..N threads (default 2)");
