@@ -33,7 +33,12 @@ void read_specimen(Table& t, TriaxialScenario& s) {
   p.seed = std::uint64_t(t.integer("seed", long(p.seed), 0));
   p.density = t.positive("density", p.density);
   p.locked_stress = t.positive("locked_stress", p.locked_stress);
+  s.rebond = t.has("gap_ratio") || t.has("coordination");
   p.gap_ratio = t.positive("gap_ratio", p.gap_ratio);
+  p.coordination = t.non_negative("coordination", 0.0);
+  if (t.has("gap_ratio") && p.coordination > 0)
+    t.fail(*t.node("coordination"),
+           "[specimen]: give either 'gap_ratio' or 'coordination' (bonds per sphere), not both");
   p.overlap_ratio = t.positive("overlap_ratio", p.overlap_ratio);
   p.max_steps = std::uint64_t(t.integer("max_steps", long(p.max_steps), 1));
   const double scale = t.positive("grade_scale", 1.0);
@@ -80,8 +85,10 @@ void read_bond(Table& t, TriaxialSpec& ts, const SpecimenSpec& sp) {
   b.beta_s = t.non_negative("damping_shear", 0);
   b.phi_nt = t.non_negative("phi_nt", 0.32e5);
   b.phi_s = t.non_negative("phi_s", 0.9e5);
-  b.tan_phi1 = t.non_negative("tan_phi1", 0.27);
-  b.tan_phi2 = t.non_negative("tan_phi2", 1.7);
+  // Table 1 prints tan_phi1 = 0.27, tan_phi2 = 1.7; the text (Eq. 4 and ch. II) requires
+  // phi2 < phi1, so the defaults read the pair as the text says (docs/TRIAXIAL.md).
+  b.tan_phi1 = t.non_negative("tan_phi1", 1.7);
+  b.tan_phi2 = t.non_negative("tan_phi2", 0.27);
   b.phi_ncr = t.non_negative("phi_ncr", 2.1e5);
   b.tan_phi_r = t.non_negative("tan_phi_r", 0.3);
   b.residual_single_friction = t.choice("residual", "eq5", {"eq5", "single"}) == "single";
@@ -203,8 +210,12 @@ TriaxialScenario load_triaxial_scenario(const std::string& path) {
 }
 
 Specimen scenario_specimen(const TriaxialScenario& s) {
-  if (!s.specimen_file.empty() && std::filesystem::exists(s.specimen_file + ".json"))
-    return load_specimen(s.specimen_file);
+  if (!s.specimen_file.empty() && std::filesystem::exists(s.specimen_file + ".json")) {
+    Specimen sp = load_specimen(s.specimen_file);
+    if (s.rebond)
+      select_bond_pairs(sp, s.specimen.gap_ratio * sp.mean_radius(), s.specimen.coordination);
+    return sp;
+  }
   Specimen sp = make_specimen(s.specimen);
   const std::string save = !s.save_file.empty() ? s.save_file : s.specimen_file;
   if (!save.empty()) {

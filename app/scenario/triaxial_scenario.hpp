@@ -17,6 +17,7 @@ struct TriaxialScenario {
   SpecimenSpec specimen;
   std::string specimen_file; // load this specimen (stem, relative to the scenario) if set...
   std::string save_file;     // ... or generate it and save it here if set
+  bool rebond = false; // [specimen] sets gap_ratio or coordination: a loaded specimen is rebonded
   TriaxialSpec test;
   std::vector<double> confinements;  // sigma_3 values of an envelope (Pa)
   std::vector<double> sigma2_values; // sigma_2 values of a true triaxial sweep (Pa, cuboid)
@@ -26,7 +27,8 @@ TriaxialScenario load_triaxial_scenario(const std::string& path);
 TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::string& source_name);
 
 // The specimen of a scenario: loaded from specimen_file if it exists, else generated (and
-// saved to save_file if given).
+// saved to save_file if given). A loaded specimen keeps its bonds unless the scenario sets
+// gap_ratio or coordination (then its pairs are chosen again, select_bond_pairs).
 Specimen scenario_specimen(const TriaxialScenario& s);
 
 } // namespace rl

@@ -268,18 +268,78 @@ Specimen make_specimen(const SpecimenSpec& spec) {
     s.r[i] = P.radius[i] - d;
     s.max_shrink = std::max(s.max_shrink, d);
   }
-  // Pairs to bond: surfaces closer than the gap tolerance (Verlet candidates cover it).
-  s.gap_tolerance = std::min(spec.gap_ratio * rmean, 0.9 * sim.skin());
-  for (std::size_t p = 0; p < C.size(); ++p) {
-    const auto i = C.i[p], j = C.j[p];
-    const double gap = norm(P.pos[j] - P.pos[i]) - s.r[i] - s.r[j];
-    if (gap < s.gap_tolerance) {
-      s.bond_i.push_back(std::min(i, j));
-      s.bond_j.push_back(std::max(i, j));
-    }
-  }
+  select_bond_pairs(s, spec.gap_ratio * rmean, spec.coordination);
   s.porosity = specimen_porosity(s);
   return s;
+}
+
+void select_bond_pairs(Specimen& s, double gap_tolerance, double target_coordination) {
+  if (s.size() < 2) throw SceneError("specimen: bonding needs at least two spheres");
+  if (!(gap_tolerance >= 0) || !(target_coordination >= 0))
+    throw SceneError("specimen: the bonding gap and coordination must be >= 0");
+  const double rmean = s.mean_radius();
+  // The widest gap ever searched: half a mean radius (a bond across a wider gap is no longer a
+  // cement bridge between neighbours).
+  const double reach = target_coordination > 0 ? 0.5 * rmean : gap_tolerance;
+  double rmax = 0;
+  for (double x : s.r)
+    rmax = std::max(rmax, x);
+  const double cell = 2 * rmax + reach;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+  auto index = [cell](double v) { return std::int64_t(std::floor(v / cell)); };
+  auto key = [](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return (i & 0x1FFFFF) | (j & 0x1FFFFF) << 21 | (k & 0x1FFFFF) << 42;
+  };
+  for (std::size_t p = 0; p < s.size(); ++p)
+    grid[key(index(s.pos[p].x), index(s.pos[p].y), index(s.pos[p].z))].push_back(std::uint32_t(p));
+  struct Pair {
+    double gap;
+    std::uint32_t i, j;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t p = 0; p < s.size(); ++p) {
+    const Vec3& x = s.pos[p];
+    const std::int64_t ci = index(x.x), cj = index(x.y), ck = index(x.z);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find(key(ci + dx, cj + dy, ck + dz));
+          if (it == grid.end()) continue;
+          for (auto q : it->second) {
+            if (q <= p) continue;
+            const double gap = norm(s.pos[q] - x) - s.r[p] - s.r[q];
+            if (gap < reach) pairs.push_back({gap, std::uint32_t(p), q});
+          }
+        }
+  }
+  // Deterministic order: gap, then indices (the grid's iteration order must not matter).
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.gap != b.gap ? a.gap < b.gap : a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  std::size_t n = 0;
+  if (target_coordination > 0) {
+    n = std::size_t(std::llround(0.5 * target_coordination * double(s.size())));
+    if (n > pairs.size())
+      throw SceneError("specimen: a coordination of " + std::to_string(target_coordination) +
+                       " needs " + std::to_string(n) + " bonds, but only " +
+                       std::to_string(pairs.size()) +
+                       " pairs are closer than half a mean radius (coordination " +
+                       std::to_string(2.0 * double(pairs.size()) / double(s.size())) +
+                       "); lower 'coordination' or use 'gap_ratio'");
+  } else {
+    while (n < pairs.size() && pairs[n].gap < gap_tolerance)
+      ++n;
+  }
+  s.bond_i.clear();
+  s.bond_j.clear();
+  for (std::size_t b = 0; b < n; ++b) {
+    s.bond_i.push_back(pairs[b].i);
+    s.bond_j.push_back(pairs[b].j);
+  }
+  // Kept in the pairs' order of gap; the bond list order only sets the order of the bonds in
+  // the scene, which is deterministic either way.
+  s.gap_tolerance =
+      target_coordination > 0 ? (n ? std::max(pairs[n - 1].gap, 0.0) : 0.0) : gap_tolerance;
 }
 
 // ---- files ----

@@ -47,10 +47,17 @@ struct SpecimenSpec {
   double locked_stress = 1e5;            // Pa, isotropic servo target of the compaction
   double initial_solid_fraction = 0.33;  // of the random cloud the walls start from
   double expected_solid_fraction = 0.60; // sets the container size of the cloud
-  double gap_ratio = 0.02;               // bond pairs closer than gap_ratio x mean radius
-  double stress_tolerance = 0.05;        // compaction done when each wall is this close...
-  double unbalanced_tolerance = 5e-2;    // ... and the unbalanced-force ratio is below this
-  double servo_alpha = 0.05;             // relaxation factor of the wall servos
+  // Bond pairs closer than gap_ratio x mean radius. 0.1 bonds 64,286 pairs on the Table 1
+  // specimen (20,000 spheres, coordination 6.43; the thesis reports ~66,000 bonds). 0.02 bonds
+  // only near-touching pairs: coordination 3.3 instead of 5.0 on the 400-sphere test specimen,
+  // whose E at 5 MPa is then 18 instead of 55 GPa.
+  double gap_ratio = 0.1;
+  // > 0: instead of gap_ratio, bond the closest pairs until the mean number of bonds per sphere
+  // reaches this value (the thesis' Table 1 specimen: ~66,000 bonds on 20,000 spheres = 6.6).
+  double coordination = 0;
+  double stress_tolerance = 0.05;     // compaction done when each wall is this close...
+  double unbalanced_tolerance = 5e-2; // ... and the unbalanced-force ratio is below this
+  double servo_alpha = 0.05;          // relaxation factor of the wall servos
   std::uint64_t max_steps = 100000;
   int threads = 0; // OpenMP threads of the compaction (0: the runtime's default)
   // Called at each convergence check: step, largest relative wall-stress error, unbalanced ratio.
@@ -85,6 +92,13 @@ struct Specimen {
 
 // Generates, compacts and bonds (throws SceneError on a spec it cannot satisfy).
 Specimen make_specimen(const SpecimenSpec& spec);
+
+// Chooses the pairs to bond from the sphere positions (replaces s.bond_i/j, sets
+// s.gap_tolerance to the largest bonded gap): every pair whose surfaces are closer than
+// `gap_tolerance` (m), or, when target_coordination > 0, the closest pairs (smallest gap first,
+// ties by index) until 2 bonds / spheres reaches it. Throws SceneError if that needs a gap wider
+// than half the mean radius (the packing is too loose for that coordination).
+void select_bond_pairs(Specimen& s, double gap_tolerance, double target_coordination = 0);
 
 // Porosity of spheres inside the specimen's boundary.
 double specimen_porosity(const Specimen& s);

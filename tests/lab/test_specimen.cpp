@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -73,4 +75,43 @@ TEST(Specimen, SaveLoadRoundTrip) {
               std::string::npos)
         << e.what();
   }
+}
+
+// The bonding rule against brute force: with a gap tolerance, exactly the pairs whose surfaces
+// are closer than it; with a target coordination, the closest pairs, so that no unbonded pair
+// is closer than the widest bonded gap, and 2 bonds / spheres hits the target.
+TEST(Specimen, BondPairsAreTheClosestPairs) {
+  Specimen s = lab_test::small_cylinder();
+  const std::size_t n = s.size();
+  auto gap = [&](std::size_t i, std::size_t j) {
+    return norm(s.pos[j] - s.pos[i]) - s.r[i] - s.r[j];
+  };
+  const double tol = 0.05 * s.mean_radius();
+  select_bond_pairs(s, tol);
+  std::size_t brute = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      brute += gap(i, j) < tol;
+  EXPECT_EQ(s.bond_i.size(), brute);
+
+  const double target = 5.5;
+  select_bond_pairs(s, 0, target);
+  EXPECT_NEAR(s.coordination(), target, 1.0 / double(n));
+  std::vector<char> bonded(n * n, 0);
+  double widest = -1e300;
+  for (std::size_t b = 0; b < s.bond_i.size(); ++b) {
+    bonded[s.bond_i[b] * n + s.bond_j[b]] = 1;
+    widest = std::max(widest, gap(s.bond_i[b], s.bond_j[b]));
+  }
+  double closest_unbonded = 1e300;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (!bonded[i * n + j]) closest_unbonded = std::min(closest_unbonded, gap(i, j));
+  EXPECT_LE(widest, closest_unbonded);
+  EXPECT_NEAR(s.gap_tolerance, widest, 1e-15);
+  std::printf("[ lab      ] coordination %.2f needs gaps up to %.4f mean radii\n", target,
+              widest / s.mean_radius());
+
+  // A coordination the packing cannot give within half a mean radius is refused.
+  EXPECT_THROW(select_bond_pairs(s, 0, 40.0), SceneError);
 }
