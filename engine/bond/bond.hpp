@@ -84,6 +84,9 @@ struct Crack {
   BondFamily family;
   std::uint8_t model;
   std::int64_t a, b; // particle ids
+  // The bond's last intact force (the step before it broke): normal part, compression positive,
+  // and shear magnitude, N. Shows which branch of the envelope (Eq. 4) failed it.
+  double fn = 0, fs = 0;
 };
 
 // Bonds as flat arrays.

@@ -1049,9 +1049,11 @@ void Simulation::bond_stage() {
       dispatch_bond(B.model[q], k, g, B.state[q], intact, r);
       if (intact && r.broke != BreakMode::None) {
         B.intact[q] = 0;
+        const double fn = dot(B.force[q], k.n); // on j along i->j: compression positive
         block_cracks[b].push_back(Crack{time_, P.pos[i] + k.n * li, k.n,
                                         g.radius_multiplier * std::min(k.ri, k.rj), r.broke,
-                                        B.family[q], B.model[q], P.id[i], P.id[j]});
+                                        B.family[q], B.model[q], P.id[i], P.id[j], fn,
+                                        norm(B.force[q] - k.n * fn)});
       }
       B.force[q] = r.force;
       B.torque_j[q] = cross(k.n * (-lj), r.force) + r.moment;
