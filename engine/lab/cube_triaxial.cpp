@@ -169,6 +169,7 @@ void CubeTriaxialLoading::on_step(const Simulation&) {
     const double t = target_x();
     for (std::size_t w : {kXm, kXp, kYm, kYp})
       W[w].servo.target_stress = t;
+    peak_.check_path_limit(spec_.path, pair_stress(W, kBottom, kTop), spec_.sigma3);
   }
   ++steps_;
   if (steps_ % spec_.record_every != 0) return;

@@ -110,7 +110,12 @@ void count_cracks(const Simulation& sim, std::size_t from, std::size_t& tensile,
 void PeakStop::update(double d, double e, std::size_t k, const TriaxialSpec& spec) {
   if (d > q) q = d, eps = e, index = k;
   const bool past = e > eps + spec.post_peak_strain && d < spec.stop_fraction * q;
-  stop = past || e > spec.max_strain;
+  stop = past || e > spec.max_strain || path_limit;
+}
+
+void PeakStop::check_path_limit(TriaxialPath path, double sigma1, double p0) {
+  if (path == TriaxialPath::LateralExtension && 3 * p0 - sigma1 <= 0) path_limit = stop = true;
+  if (path == TriaxialPath::AxialExtension && sigma1 <= 0.01 * p0) path_limit = stop = true;
 }
 
 } // namespace triaxial_lab
@@ -228,6 +233,7 @@ void TriaxialLoading::on_step(const Simulation&) {
     // constant mean stress: sigma_3 follows sigma_1 (Sect. 5.2)
     const double s1 = 0.5 * (W[kBottom].stress() + W[kTop].stress());
     W[kLateral].servo.target_stress = std::max(0.0, 0.5 * (3 * spec_.sigma3 - s1));
+    peak_.check_path_limit(spec_.path, s1, spec_.sigma3);
   }
   ++steps_;
   if (steps_ % spec_.record_every != 0) return;
@@ -284,7 +290,7 @@ void common_results(nlohmann::json& j, const Simulation& sim, const TriaxialSpec
                     double p0) {
   const TriaxialRecord& pk = rec[peak.index];
   const TriaxialRecord& last = rec.back();
-  const bool post_peak = peak.stop && dir * last.eps_a <= spec.max_strain;
+  const bool post_peak = peak.stop && !peak.path_limit && dir * last.eps_a <= spec.max_strain;
   // Mean stress drift over the loading (the extension paths keep it constant).
   double p_drift = 0;
   for (const auto& r : rec)
@@ -318,6 +324,7 @@ void common_results(nlohmann::json& j, const Simulation& sim, const TriaxialSpec
   j["peak_axial_strain"] = pk.eps_a;
   j["peak_volumetric_strain"] = pk.eps_v;
   j["reached_post_peak"] = post_peak;
+  j["path_limit_reached"] = peak.path_limit;
   j["residual_q"] = res;
   j["final_axial_strain"] = last.eps_a;
   j["bonds_initial"] = bonds0;

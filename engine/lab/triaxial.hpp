@@ -81,6 +81,12 @@ struct PeakStop {
   double q = -1e300, eps = 0; // peak (signed in the loading direction) and its strain
   std::size_t index = 0;      // record of the peak
   bool stop = false;
+  // A constant-mean-stress path ran out before failure: the lateral target reached zero
+  // (lateral extension, sigma_1 = 3 p0) or the platens unloaded (axial extension, sigma_1 ~ 0).
+  // Walls cannot pull, so the path cannot go on; the "peak" is then the path's end, not a
+  // strength, and the run stops saying so (summary `path_limit_reached`).
+  bool path_limit = false;
+  void check_path_limit(TriaxialPath path, double sigma1, double p0);
   // d, e: deviator and axial strain times the loading direction, of record `k`.
   void update(double d, double e, std::size_t k, const TriaxialSpec& spec);
 };
