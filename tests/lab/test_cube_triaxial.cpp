@@ -40,8 +40,8 @@ TriaxialSpec table1(double sigma3, double sigma2) {
   b.kn = b.ks = 1.516e9;
   b.phi_nt = 0.32e5;
   b.phi_s = 0.9e5;
-  b.tan_phi1 = 0.27;
-  b.tan_phi2 = 1.7;
+  b.tan_phi1 = 1.7; // Table 1 prints 0.27 / 1.7; read as the text says, phi2 < phi1 (docs)
+  b.tan_phi2 = 0.27;
   b.phi_ncr = 2.1e5;
   b.tan_phi_r = 0.3;
   return t;
@@ -212,11 +212,12 @@ TEST(CubeTriaxial, ElasticModuliMatchTheCylinder) {
   EXPECT_NEAR(mean(nu[1]), mean(nu[0]), 0.04);
 }
 
-// Sect. 5.2 on the cube: lateral extension from a hydrostatic 60 MPa keeps the mean stress
-// (both lateral pairs follow (3 p0 - sigma1) / 2) and stays on the compression meridian (Lode
-// angle +pi/6: the two lateral stresses equal within the servo error).
+// Sect. 5.2 on the cube: lateral extension keeps the mean stress (both lateral pairs follow
+// (3 p0 - sigma1) / 2) and stays on the compression meridian (Lode angle +pi/6: the two lateral
+// stresses equal within the servo error). From 100 MPa, not the thesis' 60: this specimen is
+// stronger than the thesis' and from 60 MPa the path ends (sigma3 = 0) before it fails.
 TEST(CubeTriaxial, LateralExtensionKeepsTheMeanStress) {
-  TriaxialSpec t = table1(60e6, 0);
+  TriaxialSpec t = table1(100e6, 0);
   t.path = TriaxialPath::LateralExtension;
   t.max_strain = 0.015;
   const auto o = run_triaxial(small_cube(), t);
@@ -231,6 +232,7 @@ TEST(CubeTriaxial, LateralExtensionKeepsTheMeanStress) {
   EXPECT_GT(r.value("peak_q", 0.0), 0.0);
   EXPECT_NEAR(r.value("peak_lode_angle_deg", 0.0), 30.0, 1.0);
   EXPECT_TRUE(r.value("cracks_equal_intact_loss", false));
+  EXPECT_FALSE(r.value("path_limit_reached", true));
 }
 
 // Wrong shape/path combinations stop before any work (the specimens here are empty).

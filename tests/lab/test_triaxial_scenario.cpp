@@ -20,7 +20,9 @@ TEST(TriaxialScenario, SamplesLoad) {
   EXPECT_EQ(s.test.model, "new_bond");
   EXPECT_EQ(s.specimen.count, 20000u);
   EXPECT_EQ(s.confinements.size(), 4u);
-  EXPECT_DOUBLE_EQ(s.test.bond.tan_phi2, 1.7);
+  // Table 1's pair read as the text says (phi2 < phi1, docs/TRIAXIAL.md).
+  EXPECT_DOUBLE_EQ(s.test.bond.tan_phi1, 1.7);
+  EXPECT_DOUBLE_EQ(s.test.bond.tan_phi2, 0.27);
 }
 
 TEST(TriaxialScenario, Eq6StiffnessFromEc) {
