@@ -114,6 +114,9 @@ void read_bedrock(Table& t, RockfallScenario& s, const std::filesystem::path& ba
     t.fail(*t.node("alpha_n"), "'alpha_n' (ratio of critical) must be < 1");
   if (r.bedrock.beta_s >= 1)
     t.fail(*t.node("alpha_s"), "'alpha_s' (ratio of critical) must be < 1");
+  // The mass a clump member's dashpot sees: the body's, or the member's own share (a bonded-ball
+  // block's convention, with which Table 3's ratios were calibrated).
+  r.dashpot_member_mass = t.choice("dashpot_mass", "body", {"body", "member"}) == "member";
   t.finish();
 }
 

@@ -276,8 +276,8 @@ bool holds(const std::array<std::uint32_t, 3>& t, std::uint32_t v) {
 
 MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
                                   const std::vector<Vec3>& acc_prev,
-                                  const std::vector<Vec3>& alpha_prev, double dt,
-                                  MeshContacts& mc) {
+                                  const std::vector<Vec3>& alpha_prev, double dt, MeshContacts& mc,
+                                  const double* dashpot_mass) {
   const std::size_t nc = mc.particle.size();
   const std::size_t nb = (nc + kMeshBlock - 1) / kMeshBlock;
   constexpr int kF = 10; // strain, viscous, friction, fx, fy, fz, fn, contacts, overflow, -
@@ -414,7 +414,7 @@ MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
         const double lp = r - 0.5 * kin.overlap;
         kin.v_rel = P.vel[i] - cross(P.omega[i], kin.n * lp) - v_wall;
         kin.w_twist = P.omega[i] * 0.5;
-        kin.m_eff = P.mass[i];
+        kin.m_eff = dashpot_mass[i];
         kin.dt = dt;
         kin.v_rel_now = kin.v_rel;
         if (cp.beta_n > 0 || cp.beta_s > 0) {

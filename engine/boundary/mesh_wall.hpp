@@ -112,9 +112,11 @@ struct MeshStageSums {
 // Contact forces of one step (fills mc.force/torque; the caller adds them to the particles in a
 // fixed order). acc_prev/alpha_prev: the last step's accelerations (dashpot velocity estimate).
 // Fixed blocks of candidates, summed in block order: identical for any thread count.
+// dashpot_mass: the mass each particle's dashpots see (P.mass, or the clump members' own shares).
 MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
                                   const std::vector<Vec3>& acc_prev,
-                                  const std::vector<Vec3>& alpha_prev, double dt, MeshContacts& mc);
+                                  const std::vector<Vec3>& alpha_prev, double dt, MeshContacts& mc,
+                                  const double* dashpot_mass);
 
 // ParaView PolyData (ASCII .vtp) of the mesh, for the run directory.
 void write_mesh_vtp(const MeshWall& m, const std::string& path);

@@ -23,7 +23,12 @@ struct SceneOptions {
   double safety_factor = 0.3; // of the critical step (see timestep.hpp)
   double skin = 0;            // Verlet skin, m; 0: 0.2 x the smallest radius... (see Simulation)
   double max_overlap_ratio = 0.5; // overlap / smaller radius above which the run is stopped
-  int threads = 0;                // OpenMP threads; 0: the runtime's default
+  // Mass the dashpots of a clump member see (Eqs. 8-9 with damping ratios): false, the body's
+  // mass (a rigid block); true, the member's own share of it (body mass x r^3 / sum r^3) — the
+  // convention of a block of bonded balls that each carry their own mass, as ch. IV Table 3's
+  // damping ratios were calibrated with (docs/ROCKFALL.md).
+  bool dashpot_member_mass = false;
+  int threads = 0; // OpenMP threads; 0: the runtime's default
 };
 
 struct Scene {
@@ -31,7 +36,7 @@ struct Scene {
   std::vector<Material> materials;
   Particles particles;
   std::vector<Wall> walls;
-  std::vector<MeshWall> meshes; // static triangle-mesh walls (terrain); none: no mesh stage
+  std::vector<MeshWall> meshes;        // static triangle-mesh walls (terrain); none: no mesh stage
   std::vector<BondParams> bond_groups; // parameter groups the bonds refer to
   BondList bonds;                      // bonds present at the start (e.g. a loaded specimen)
   Clumps clumps;                       // rigid bodies; their members are flagged particles

@@ -139,6 +139,18 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   for (std::size_t c = 0; c < scene_.clumps.size(); ++c)
     for (std::uint32_t e = scene_.clumps.first[c]; e < scene_.clumps.first[c + 1]; ++e)
       clump_of_[scene_.clumps.members[e]] = std::int32_t(c);
+  // Dashpots of clump members on the members' own mass shares (SceneOptions::dashpot_member_mass).
+  if (opt.dashpot_member_mass && scene_.clumps.size() > 0) {
+    const Clumps& K = scene_.clumps;
+    dashpot_mass_ = P.mass;
+    for (std::size_t c = 0; c < K.size(); ++c) {
+      double v = 0;
+      for (std::uint32_t e = K.first[c]; e < K.first[c + 1]; ++e)
+        v += std::pow(P.radius[K.members[e]], 3);
+      for (std::uint32_t e = K.first[c]; e < K.first[c + 1]; ++e)
+        dashpot_mass_[K.members[e]] = K.mass[c] * std::pow(P.radius[K.members[e]], 3) / v;
+    }
+  }
   acc_prev_.assign(P.size(), Vec3{});
   alpha_prev_.assign(P.size(), Vec3{});
   wall_contacts_.resize(scene_.walls.size());
@@ -417,6 +429,7 @@ void Simulation::contact_stage() {
   const std::size_t np = C.size();
   const double dt = dt_;
   const double max_ratio = scene_.options.max_overlap_ratio;
+  const double* dm = dashpot_mass();
   const std::size_t nb = blocks_of(np);
   block_buf_.assign(4 * nb, 0.0); // strain, viscous, friction, first bad pair (+1)
 
@@ -457,7 +470,7 @@ void Simulation::contact_stage() {
       const Vec3 vcj = P.vel[j] - cross(P.omega[j], k.n * lj);
       k.v_rel = vcj - vci;
       k.w_twist = (P.omega[i] + P.omega[j]) * 0.5;
-      k.m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+      k.m_eff = dm[i] * dm[j] / (dm[i] + dm[j]);
       k.dt = dt;
       const ContactParams cp = params(P.material[i], P.material[j]);
       k.v_rel_now =
@@ -518,6 +531,7 @@ void Simulation::wall_stage() {
   Timer timer(times_.walls);
   auto& P = scene_.particles;
   const double dt = dt_;
+  const double* dm = dashpot_mass();
   for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
     Wall& wall = scene_.walls[w];
     WallContacts& W = wall_contacts_[w];
@@ -550,7 +564,7 @@ void Simulation::wall_stage() {
         if (wall.shape == WallShape::Cylinder) v_wall -= k.n * wall.radial_velocity;
         k.v_rel = P.vel[i] - cross(P.omega[i], k.n * lp) - v_wall;
         k.w_twist = P.omega[i] * 0.5;
-        k.m_eff = P.mass[i];
+        k.m_eff = dm[i];
         k.dt = dt;
         k.v_rel_now = k.v_rel;
         if (wall.contact.beta_n > 0 || wall.contact.beta_s > 0) {
@@ -601,7 +615,8 @@ void Simulation::mesh_stage() {
   for (std::size_t w = 0; w < scene_.meshes.size(); ++w) {
     MeshWall& mesh = scene_.meshes[w];
     MeshContacts& mc = mesh_contacts_[w];
-    const MeshStageSums s = mesh_contact_forces(mesh, P, acc_prev_, alpha_prev_, dt_, mc);
+    const MeshStageSums s =
+        mesh_contact_forces(mesh, P, acc_prev_, alpha_prev_, dt_, mc, dashpot_mass());
     strain_now_ += s.strain;
     acc_.dissipated_viscous += s.viscous;
     acc_.dissipated_friction += s.friction;
@@ -1050,10 +1065,9 @@ void Simulation::bond_stage() {
       if (intact && r.broke != BreakMode::None) {
         B.intact[q] = 0;
         const double fn = dot(B.force[q], k.n); // on j along i->j: compression positive
-        block_cracks[b].push_back(Crack{time_, P.pos[i] + k.n * li, k.n,
-                                        g.radius_multiplier * std::min(k.ri, k.rj), r.broke,
-                                        B.family[q], B.model[q], P.id[i], P.id[j], fn,
-                                        norm(B.force[q] - k.n * fn)});
+        block_cracks[b].push_back(Crack{
+            time_, P.pos[i] + k.n * li, k.n, g.radius_multiplier * std::min(k.ri, k.rj), r.broke,
+            B.family[q], B.model[q], P.id[i], P.id[j], fn, norm(B.force[q] - k.n * fn)});
       }
       B.force[q] = r.force;
       B.torque_j[q] = cross(k.n * (-lj), r.force) + r.moment;

@@ -129,6 +129,12 @@ private:
   Scene scene_;
   std::vector<ContactParams> pair_params_;
   ContactList contacts_;
+  // Mass seen by each particle's dashpots when it differs from P.mass (clump members with
+  // SceneOptions::dashpot_member_mass); empty otherwise.
+  std::vector<double> dashpot_mass_;
+  const double* dashpot_mass() const {
+    return dashpot_mass_.empty() ? scene_.particles.mass.data() : dashpot_mass_.data();
+  }
   std::vector<WallContacts> wall_contacts_;
   std::vector<MeshContacts> mesh_contacts_;
   std::vector<std::uint32_t> adj_first_, adj_; // per particle: its pairs (pair << 1 | is_j)

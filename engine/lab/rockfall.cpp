@@ -255,6 +255,7 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
   scene.options.gravity = {0, 0, -spec.gravity};
   scene.options.safety_factor = spec.safety_factor;
   scene.options.threads = spec.threads;
+  scene.options.dashpot_member_mass = spec.dashpot_member_mass;
   Material rock = spec.rock;
   rock.density = spec.density;
   if (b.kind == RockfallBlockKind::Clump) {
@@ -380,7 +381,8 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
                                {"ks", spec.bedrock.ks},
                                {"mu", spec.bedrock.mu},
                                {"alpha_n", spec.bedrock.beta_n},
-                               {"alpha_s", spec.bedrock.beta_s}}}};
+                               {"alpha_s", spec.bedrock.beta_s},
+                               {"dashpot_mass", spec.dashpot_member_mass ? "member" : "body"}}}};
   if (terrain) {
     const MeshWall& m = sim.meshes()[0];
     const Particles& P = sim.particles();

@@ -38,9 +38,12 @@ RockfallBlock equivalent_sphere(const RockfallBlock& b);
 
 struct RockfallSpec {
   RockfallBlock block;
-  double density = 2390;      // kg/m^3 (thesis Table 2)
-  Material rock;              // block contacts between its own spheres (Bonded), Table 3
-  ContactParams bedrock;      // k_n^w, k_s^w, mu, beta_n = alpha_n, beta_s = alpha_s (Eqs. 8-9)
+  double density = 2390; // kg/m^3 (thesis Table 2)
+  Material rock;         // block contacts between its own spheres (Bonded), Table 3
+  ContactParams bedrock; // k_n^w, k_s^w, mu, beta_n = alpha_n, beta_s = alpha_s (Eqs. 8-9)
+  // Clump block: the dashpots of a member touching the bedrock see the body's mass (false) or
+  // the member's own share of it (true; SceneOptions::dashpot_member_mass, docs/ROCKFALL.md).
+  bool dashpot_member_mass = false;
   BondParams bond;            // parallel bond of a Bonded block (Table 3)
   double drop_height = 1.6;   // m, vertical free fall to the first contact (thesis §4.2)
   double incident_angle = 90; // deg between the trajectory and the bedrock surface (90: normal)

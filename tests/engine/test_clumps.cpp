@@ -114,3 +114,29 @@ TEST(Clumps, MembersOfOneClumpDoNotTouchEachOther) {
   EXPECT_EQ(norm(sim.clump_velocity(0)), 0.0);
   EXPECT_EQ(sim.ledger().strain, 0.0);
 }
+
+// Which mass a clump member's dashpot sees (SceneOptions::dashpot_member_mass). A flat square of
+// four members lands on all four at once, in pure translation: total stiffness 4k on the body
+// mass M. With the body's mass each dashpot is 2 beta sqrt(M k), so the whole impact is damped
+// at 2 beta; with the members' own shares (M/4) it is damped at beta, like one sphere on one
+// spring. Both restitutions are the analytic spring-dashpot exp(-pi z / sqrt(1 - z^2)).
+TEST(Clumps, DashpotMassIsTheBodysOrTheMembersShare) {
+  const double r = 0.01, rho = 2650, m = 4.0 / 3.0 * M_PI * r * r * r * rho, M = 4 * m;
+  const double beta = 0.1;
+  auto rebound = [&](bool member) {
+    Scene s = base();
+    s.walls.push_back(floor_wall(beta));
+    const double a = 0.02, I = M * a * a;
+    add_clump(s, {{{-a, -a, 0}, r}, {{a, -a, 0}, r}, {{-a, a, 0}, r}, {{a, a, 0}, r}}, M,
+              {I, I, 2 * I}, {0, 0, 0.0105}, Quat{}, 0, {0, 0, -1});
+    s.options.time_step = 1e-6; // ~1,000 steps per contact: the onset error of z = 0.2 < 0.1 %
+    s.options.gravity = {};
+    s.options.dashpot_member_mass = member;
+    Simulation sim(std::move(s));
+    sim.run_steps(4000);
+    return sim.clump_velocity(0).z;
+  };
+  auto e = [](double z) { return std::exp(-M_PI * z / std::sqrt(1 - z * z)); };
+  EXPECT_NEAR(rebound(false), e(2 * beta), 2e-3 * e(2 * beta));
+  EXPECT_NEAR(rebound(true), e(beta), 2e-3 * e(beta));
+}

@@ -76,6 +76,18 @@ TEST(RockfallScenarioFile, ErrorsNameFileAndLine) {
     EXPECT_NE(std::string(e.what()).find("bad3.toml:4:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("incident_angle"), std::string::npos) << e.what();
   }
+  // [bedrock] dashpot_mass: "body" (default) or "member"; anything else names the line.
+  const std::string stone = "[block]\nmesh = \"" + std::string(ROCKLAB_SAMPLES) +
+                            "/stones/low_res_AAA.ply\"\n[bedrock]\n";
+  EXPECT_FALSE(parse_rockfall_scenario(stone, "a.toml").spec.dashpot_member_mass);
+  EXPECT_TRUE(parse_rockfall_scenario(stone + "dashpot_mass = \"member\"\n", "b.toml")
+                  .spec.dashpot_member_mass);
+  try {
+    parse_rockfall_scenario(stone + "dashpot_mass = \"ball\"\n", "c.toml");
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("c.toml:4:"), std::string::npos) << e.what();
+  }
 }
 
 } // namespace
