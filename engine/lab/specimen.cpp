@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -268,6 +269,30 @@ Specimen make_specimen(const SpecimenSpec& spec) {
     s.r[i] = P.radius[i] - d;
     s.max_shrink = std::max(s.max_shrink, d);
   }
+  // Spheres in spatial order (cells of two mean diameters, layer by layer): the insertion order
+  // is random in space, and a run over a randomly ordered specimen did not get faster with a
+  // second thread (20,000 spheres: 0.93x; sorted 1.85x, docs/TRIAXIAL.md).
+  {
+    const double c = 4 * rmean;
+    auto cell = [&](const Vec3& x) {
+      return std::array<std::int64_t, 3>{std::int64_t(std::floor((x.z - s.z_min) / c)),
+                                         std::int64_t(std::floor((x.y - s.centre.y) / c)),
+                                         std::int64_t(std::floor((x.x - s.centre.x) / c))};
+    };
+    std::vector<std::uint32_t> order(s.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+      order[i] = std::uint32_t(i);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      const auto ka = cell(s.pos[a]), kb = cell(s.pos[b]);
+      return ka != kb ? ka < kb : a < b;
+    });
+    std::vector<Vec3> pos(s.size());
+    std::vector<double> r(s.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      pos[k] = s.pos[order[k]], r[k] = s.r[order[k]];
+    s.pos = std::move(pos);
+    s.r = std::move(r);
+  }
   select_bond_pairs(s, spec.gap_ratio * rmean, spec.coordination);
   s.porosity = specimen_porosity(s);
   return s;
@@ -330,16 +355,17 @@ void select_bond_pairs(Specimen& s, double gap_tolerance, double target_coordina
     while (n < pairs.size() && pairs[n].gap < gap_tolerance)
       ++n;
   }
+  s.gap_tolerance =
+      target_coordination > 0 ? (n ? std::max(pairs[n - 1].gap, 0.0) : 0.0) : gap_tolerance;
+  // The chosen pairs in index order (i, then j): memory order for the bond stage.
+  std::sort(pairs.begin(), pairs.begin() + std::ptrdiff_t(n),
+            [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   s.bond_i.clear();
   s.bond_j.clear();
   for (std::size_t b = 0; b < n; ++b) {
     s.bond_i.push_back(pairs[b].i);
     s.bond_j.push_back(pairs[b].j);
   }
-  // Kept in the pairs' order of gap; the bond list order only sets the order of the bonds in
-  // the scene, which is deterministic either way.
-  s.gap_tolerance =
-      target_coordination > 0 ? (n ? std::max(pairs[n - 1].gap, 0.0) : 0.0) : gap_tolerance;
 }
 
 // ---- files ----
