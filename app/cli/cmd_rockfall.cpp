@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -64,12 +65,14 @@ void print_line(const std::string& name, const nlohmann::json& j) {
 
 // First-impact coefficients of one run of a built scenario (no files).
 struct Coefficients {
-  double rn = -1, rt = -1, en = -1, et = -1, seconds = 0;
+  double rn = -1, rt = -1, en = -1, et = -1, seconds = 0, cpu_seconds = 0;
 };
 Coefficients first_impact(const RockfallSpec& spec) {
+  const std::clock_t c0 = std::clock(); // process CPU time: meaningful on a shared machine
   const RockfallOutcome o = run_rockfall(spec);
   Coefficients c;
   c.seconds = o.wall_seconds;
+  c.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
   const auto& im = o.summary["results"]["rockfall"]["impacts"];
   if (!im.empty() && im[0].value("complete", false)) {
     c.rn = im[0]["Rn_E"].get<double>(), c.rt = im[0]["Rt_E"].get<double>();
@@ -122,15 +125,16 @@ int study(const RockfallArgs& a) {
   if (a.threads > 0) base.spec.threads = a.threads;
   base.spec.max_impacts = 1;
   std::ofstream csv(fs::path(a.out) / ("study_" + a.study + ".csv"));
-  csv << "study,x,y,seed,Rn_E,Rt_E,e_normal,e_tangential,seconds\n";
+  csv << "study,x,y,seed,Rn_E,Rt_E,e_normal,e_tangential,seconds,cpu_seconds\n";
   auto row = [&](double x, double y, std::uint64_t seed, const Coefficients& c) {
     csv << a.study << ',' << x << ',' << y << ',' << seed << ',' << c.rn << ',' << c.rt << ','
-        << c.en << ',' << c.et << ',' << c.seconds << '\n';
+        << c.en << ',' << c.et << ',' << c.seconds << ',' << c.cpu_seconds << '\n';
     csv.flush();
     if (!a.quiet)
-      std::printf("%s x=%g y=%g seed=%llu: Rn_E %.3f Rt_E %.3f e_n %.3f e_t %.3f (%.2f s)\n",
+      std::printf("%s x=%g y=%g seed=%llu: Rn_E %.3f Rt_E %.3f e_n %.3f e_t %.3f (%.2f s, %.2f "
+                  "CPU s)\n",
                   a.study.c_str(), x, y, (unsigned long long)seed, c.rn, c.rt, c.en, c.et,
-                  c.seconds),
+                  c.seconds, c.cpu_seconds),
           std::fflush(stdout);
   };
   if (a.study == "smoothness") { // Figs. 16-17: random blocks at SH degree 0, 5, 15
@@ -144,6 +148,20 @@ int study(const RockfallArgs& a) {
         build_block(s);
         row(deg, 0, s.seed, first_impact(s.spec));
       }
+    return 0;
+  }
+  if (a.study == "resolution" || a.study == "degree") {
+    // Issue #7: fill resolution (clump sphere count) and SH degree of the scan against the
+    // coefficients and the run time; y = the members the fill produced.
+    const std::vector<int> xs = a.study == "resolution"
+                                    ? std::vector<int>{10, 20, 40, 60, 100, 200, 400}
+                                    : std::vector<int>{5, 10, 15, 20, 25};
+    for (int x : xs) {
+      RockfallScenario s = base;
+      (a.study == "resolution" ? s.block.max_spheres : s.block.degree) = x;
+      build_block(s);
+      row(x, double(s.spec.block.spheres.size()), s.seed, first_impact(s.spec));
+    }
     return 0;
   }
   build_block(base);
@@ -180,8 +198,9 @@ int study(const RockfallArgs& a) {
         row(pitch, tilt, base.seed, first_impact(s));
       }
   } else {
-    throw std::runtime_error("rockfall: unknown --study '" + a.study +
-                             "' (smoothness, damping, velocity, volume, angle)");
+    throw std::runtime_error(
+        "rockfall: unknown --study '" + a.study +
+        "' (smoothness, damping, velocity, volume, angle, resolution, degree)");
   }
   return 0;
 }
@@ -238,7 +257,8 @@ void register_rockfall(CLI::App& app) {
   cmd->add_flag("--calibrate", args->calibrate,
                 "Calibrate alpha_n on the scenario's field e_normal (sec. 4.3): calibration.json");
   cmd->add_option("--study", args->study,
-                  "Parameter study (sec. 5): smoothness, damping, velocity, volume, angle");
+                  "Parameter study (sec. 5): smoothness, damping, velocity, volume, angle; "
+                  "resolution (fill sphere count), degree (SH degree)");
   cmd->add_option("--count", args->count, "Random blocks per SH degree in the smoothness study");
   cmd->add_flag("--quiet,-q", args->quiet, "No report");
   cmd->callback([args] {
