@@ -1,6 +1,7 @@
 // Shared reduced specimens of the lab tests, built once per test process (fixed seeds).
 #pragma once
 
+#include "bond/bond.hpp"
 #include "lab/specimen.hpp"
 
 namespace rl::lab_test {
@@ -15,6 +16,20 @@ inline SpecimenSpec small_spec() {
   s.seed = 20180101;
   s.threads = 1; // the test machine is shared: no OpenMP spinning
   return s;
+}
+
+// Table 1 of ch. I for the new bond model (and the CBM's strengths/residual friction), with
+// tan_phi1 / tan_phi2 read as the text says, phi2 < phi1 (Table 1 prints 0.27 / 1.7; docs).
+inline BondParams table1_bond() {
+  BondParams b;
+  b.kn = b.ks = 1.516e9;
+  b.phi_nt = 0.32e5;
+  b.phi_s = 0.9e5;
+  b.tan_phi1 = 1.7;
+  b.tan_phi2 = 0.27;
+  b.phi_ncr = 2.1e5;
+  b.tan_phi_r = 0.3;
+  return b;
 }
 
 inline const Specimen& small_cylinder() {

@@ -36,14 +36,7 @@ TriaxialSpec table1(double sigma3, double sigma2) {
   t.sigma2 = sigma2;
   t.threads = 1;
   t.strain_per_step = 2.5e-7;
-  BondParams& b = t.bond;
-  b.kn = b.ks = 1.516e9;
-  b.phi_nt = 0.32e5;
-  b.phi_s = 0.9e5;
-  b.tan_phi1 = 1.7; // Table 1 prints 0.27 / 1.7; read as the text says, phi2 < phi1 (docs)
-  b.tan_phi2 = 0.27;
-  b.phi_ncr = 2.1e5;
-  b.tan_phi_r = 0.3;
+  t.bond = lab_test::table1_bond();
   return t;
 }
 

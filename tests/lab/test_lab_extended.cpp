@@ -3,6 +3,7 @@
 // 2.5e-7 axial strain per step unless a test says otherwise. Table 1's tan_phi1/tan_phi2 are read
 // as the text says (phi2 < phi1, docs/TRIAXIAL.md).
 #include "lab/triaxial.hpp"
+#include "lab_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -36,14 +37,7 @@ const nlohmann::json& result(const std::string& model, double sigma3,
   t.sigma3 = sigma3;
   t.threads = 1;
   t.strain_per_step = strain_per_step;
-  BondParams& b = t.bond;
-  b.kn = b.ks = 1.516e9;
-  b.phi_nt = 0.32e5;
-  b.phi_s = 0.9e5;
-  b.tan_phi1 = 1.7;
-  b.tan_phi2 = 0.27;
-  b.phi_ncr = 2.1e5;
-  b.tan_phi_r = 0.3;
+  t.bond = lab_test::table1_bond();
   const TriaxialOutcome o = run_triaxial(medium_cylinder(), t);
   const auto& r = o.summary["triaxial"];
   std::printf("[ lab      ] 2000 spheres %-12s sigma3 %3.0f MPa, %.3g per step: peak q %7.2f MPa, "
@@ -90,24 +84,14 @@ TEST(ExtendedTriaxial, MediumSpecimenShearCracksDominateAt60MPa) {
 // (docs/TRIAXIAL.md); between 3.125e-8 and 1.5625e-8 the test is quasi-static to that bound.
 // (At 2,000 spheres halving 2.5e-7 moves it by -5.1 %: the larger specimen needs slower still.)
 TEST(ExtendedTriaxial, HalvingTheRateMovesThePeakLessThanTwoPercent) {
-  SpecimenSpec spec;
-  spec.count = 400;
-  spec.seed = 20180101;
-  spec.threads = 1;
-  const Specimen small = make_specimen(spec);
+  const Specimen& small = lab_test::small_cylinder(); // 400 spheres, seed 20180101
   double peak[2];
   for (int k = 0; k < 2; ++k) {
     TriaxialSpec t;
     t.sigma3 = 5e6;
     t.threads = 1;
     t.strain_per_step = k == 0 ? 3.125e-8 : 1.5625e-8;
-    t.bond.kn = t.bond.ks = 1.516e9;
-    t.bond.phi_nt = 0.32e5;
-    t.bond.phi_s = 0.9e5;
-    t.bond.tan_phi1 = 1.7;
-    t.bond.tan_phi2 = 0.27;
-    t.bond.phi_ncr = 2.1e5;
-    t.bond.tan_phi_r = 0.3;
+    t.bond = lab_test::table1_bond();
     peak[k] = run_triaxial(small, t).summary["triaxial"].value("peak_q", 0.0);
   }
   std::printf("[ lab      ] 400 spheres, 5 MPa: peak %.2f MPa at 3.125e-8, %.2f at 1.5625e-8 per "
@@ -119,11 +103,7 @@ TEST(ExtendedTriaxial, HalvingTheRateMovesThePeakLessThanTwoPercent) {
 // Size: E of the 2,000-sphere specimen against the 400-sphere one of the default suite (same
 // grades, seed, bonding rule) at 5 MPa. With the 0.02 gap rule they differed by a factor 2.7.
 TEST(ExtendedTriaxial, YoungModulusAgreesBetweenTwoSizes) {
-  SpecimenSpec spec;
-  spec.count = 400;
-  spec.seed = 20180101;
-  spec.threads = 1;
-  static const Specimen small = make_specimen(spec);
+  const Specimen& small = lab_test::small_cylinder(); // 400 spheres, seed 20180101
   TriaxialSpec t;
   t.sigma3 = 5e6;
   t.threads = 1;
