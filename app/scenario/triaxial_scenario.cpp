@@ -12,6 +12,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace rl {
 
@@ -68,13 +69,14 @@ void read_bond(Table& t, TriaxialSpec& ts, const SpecimenSpec& sp) {
   ts.model = t.choice("model", "new_bond", models);
   BondParams& b = ts.bond;
   b.name = "matrix";
+  // The grades' mean radius R, for Eqs. 6-7.
+  double rs = 0, fs = 0;
+  for (std::size_t k = 0; k < sp.grades.radius.size(); ++k)
+    rs += sp.grades.radius[k] * sp.grades.fraction[k], fs += sp.grades.fraction[k];
+  const double R = rs / fs;
   // Stiffness: given directly, or from Eq. 6 with E_c (and k_r) and the grades' mean radius.
   if (t.has("E_c")) {
     if (t.has("kn")) t.fail(*t.node("kn"), "[bond]: give either 'kn' or 'E_c' (Eq. 6), not both");
-    double rs = 0, fs = 0;
-    for (std::size_t k = 0; k < sp.grades.radius.size(); ++k)
-      rs += sp.grades.radius[k] * sp.grades.fraction[k], fs += sp.grades.fraction[k];
-    const double R = rs / fs;
     b.kn = calib::normal_stiffness(t.positive("E_c", 0), R);
     b.ks = calib::shear_stiffness(b.kn, t.positive("k_r", 1.0));
   } else {
@@ -83,8 +85,16 @@ void read_bond(Table& t, TriaxialSpec& ts, const SpecimenSpec& sp) {
   }
   b.beta_n = t.non_negative("damping_normal", 0);
   b.beta_s = t.non_negative("damping_shear", 0);
-  b.phi_nt = t.non_negative("phi_nt", 0.32e5);
-  b.phi_s = t.non_negative("phi_s", 0.9e5);
+  // Strengths: given as forces, or from Eq. 7 with the cement's stresses sigma_c, tau_c (Pa):
+  // phi_nt = 4 sigma_c R^2, phi_s = 4 tau_c R^2 (so a rescaled specimen keeps its strength).
+  for (const auto& [force, stress] : {std::pair{"phi_nt", "sigma_c"}, std::pair{"phi_s", "tau_c"}})
+    if (t.has(force) && t.has(stress))
+      t.fail(*t.node(stress), std::string("[bond]: give either '") + force + "' or '" + stress +
+                                  "' (Eq. 7), not both");
+  b.phi_nt = t.has("sigma_c") ? calib::tensile_strength(t.positive("sigma_c", 0), R)
+                              : t.non_negative("phi_nt", 0.32e5);
+  b.phi_s = t.has("tau_c") ? calib::shear_strength(t.positive("tau_c", 0), R)
+                           : t.non_negative("phi_s", 0.9e5);
   // Table 1 prints tan_phi1 = 0.27, tan_phi2 = 1.7; the text (Eq. 4 and ch. II) requires
   // phi2 < phi1, so the defaults read the pair as the text says (docs/TRIAXIAL.md).
   b.tan_phi1 = t.non_negative("tan_phi1", 1.7);

@@ -33,6 +33,22 @@ TEST(TriaxialScenario, Eq6StiffnessFromEc) {
   EXPECT_NEAR(s.test.bond.ks, 2 * s.test.bond.kn, 1e-6 * s.test.bond.kn);
 }
 
+// Eq. 7: phi_nt = 4 sigma_c R^2, phi_s = 4 tau_c R^2 with the grades' mean radius; a force and
+// its stress together are refused with the line.
+TEST(TriaxialScenario, Eq7StrengthsFromStresses) {
+  const TriaxialScenario s = parse_triaxial_scenario(
+      "[specimen]\ncount = 10\n[bond]\nsigma_c = 1.1e8\ntau_c = 3.1e8\n", "x.toml");
+  const double R = 8.55e-3; // mean of the Fig. 2 grades
+  EXPECT_NEAR(s.test.bond.phi_nt, 4 * 1.1e8 * R * R, 1e-9 * s.test.bond.phi_nt);
+  EXPECT_NEAR(s.test.bond.phi_s, 4 * 3.1e8 * R * R, 1e-9 * s.test.bond.phi_s);
+  try {
+    parse_triaxial_scenario("[specimen]\ncount = 10\n[bond]\nphi_nt = 1e4\nsigma_c = 1e8\n", "y.toml");
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("y.toml:5:"), std::string::npos) << e.what();
+  }
+}
+
 static std::string error_of(const std::string& text) {
   try {
     parse_triaxial_scenario(text, "bad.toml");
