@@ -2,6 +2,7 @@
 // energy ledger through impacts, thread-count independence.
 #include "lab/rockfall.hpp"
 #include "lab/rockfall_probe.hpp"
+#include "lobed_block.hpp"
 
 #include <gtest/gtest.h>
 
@@ -74,21 +75,9 @@ TEST(RockfallSphere, InclinedBedSplitsNormalAndTangential) {
 
 // A rough two-lobed clump with friction and damping: rotation appears, the ledger closes.
 RockfallSpec lobed_spec(int threads) {
-  RockfallSpec s;
-  RockfallBlock& b = s.block;
-  b.kind = RockfallBlockKind::Clump;
-  b.spheres = {{{-0.025, 0, 0}, 0.035}, {{0.03, 0.004, 0.002}, 0.03}, {{0, 0.02, -0.01}, 0.025}};
-  b.volume = 0.099 * 0.099 * 0.099 * 0.6;
-  b.inertia_per_density = Vec3{0.4, 0.9, 1.0} * (b.volume * 0.04 * 0.04);
-  s.orientation = normalized(Quat{0.95, 0.1, 0.2, 0.05});
-  s.bedrock.kn = 4.6e8;
-  s.bedrock.ks = 1.0e8;
-  s.bedrock.mu = 0.6;
-  s.bedrock.beta_n = 0.09;
-  s.bedrock.beta_s = 0.14;
+  RockfallSpec s = rockfall_test::lobed_block(threads);
   s.incident_angle = 82;
   s.duration = 1.0;
-  s.threads = threads;
   return s;
 }
 

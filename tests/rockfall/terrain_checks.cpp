@@ -4,6 +4,7 @@
 #include "core/simulation.hpp"
 #include "geometry/terrain.hpp"
 #include "lab/rockfall.hpp"
+#include "lobed_block.hpp"
 #include "scenario/rockfall_scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -83,24 +84,12 @@ TEST(RockfallTerrain, TwoTrianglePlaneMatchesThePlaneWall) {
 
 // The lobed clump of engine_checks.cpp (friction, damping, rotation) thrown onto the slope.
 RockfallSpec lobed_on_terrain(int threads, double duration) {
-  RockfallSpec s;
-  RockfallBlock& b = s.block;
-  b.kind = RockfallBlockKind::Clump;
-  b.spheres = {{{-0.025, 0, 0}, 0.035}, {{0.03, 0.004, 0.002}, 0.03}, {{0, 0.02, -0.01}, 0.025}};
-  b.volume = 0.099 * 0.099 * 0.099 * 0.6;
-  b.inertia_per_density = Vec3{0.4, 0.9, 1.0} * (b.volume * 0.04 * 0.04);
-  s.orientation = normalized(Quat{0.95, 0.1, 0.2, 0.05});
-  s.bedrock.kn = 4.6e8;
-  s.bedrock.ks = 1.0e8;
-  s.bedrock.mu = 0.6;
-  s.bedrock.beta_n = 0.09;
-  s.bedrock.beta_s = 0.14;
+  RockfallSpec s = rockfall_test::lobed_block(threads);
   s.terrain = sample_terrain();
   s.release_x = 3.0, s.release_y = 4.0;
   s.drop_height = 0.3;
   s.throw_velocity = {1.5, 0.2, 0};
   s.duration = duration;
-  s.threads = threads;
   return s;
 }
 
