@@ -2,7 +2,7 @@
 // energy ledger through impacts, thread-count independence.
 #include "lab/rockfall.hpp"
 #include "lab/rockfall_probe.hpp"
-#include "lobed_block.hpp"
+#include "rockfall_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,25 +12,7 @@ namespace {
 
 using namespace rl;
 
-// A 0.1 m sphere (A06-sized) in Table 3 bedrock stiffness.
-RockfallSpec sphere_spec(double beta_n, double beta_s, double mu) {
-  RockfallSpec s;
-  RockfallBlock b;
-  b.kind = RockfallBlockKind::Clump;
-  b.volume = 0.099 * 0.099 * 0.099;
-  b.spheres = {{Vec3{}, 0.05}};
-  const double r = std::cbrt(3 * b.volume / (4 * M_PI));
-  b.spheres[0].radius = r;
-  b.inertia_per_density = Vec3{1, 1, 1} * (0.4 * b.volume * r * r);
-  s.block = equivalent_sphere(b);
-  s.bedrock.kn = 4.6e8;
-  s.bedrock.ks = 1.0e8;
-  s.bedrock.mu = mu;
-  s.bedrock.beta_n = beta_n;
-  s.bedrock.beta_s = beta_s;
-  s.max_impacts = 1;
-  return s;
-}
+using rockfall_test::sphere_spec;
 
 const nlohmann::json& first_impact(const nlohmann::json& summary) {
   return summary["results"]["rockfall"]["impacts"][0];

@@ -4,7 +4,7 @@
 #include "core/simulation.hpp"
 #include "geometry/terrain.hpp"
 #include "lab/rockfall.hpp"
-#include "lobed_block.hpp"
+#include "rockfall_fixtures.hpp"
 #include "scenario/rockfall_scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -18,23 +18,7 @@ namespace {
 
 using namespace rl;
 
-RockfallSpec sphere_spec(double beta_n, double beta_s, double mu) {
-  RockfallSpec s;
-  RockfallBlock b;
-  b.kind = RockfallBlockKind::Clump;
-  b.volume = 0.099 * 0.099 * 0.099;
-  const double r = std::cbrt(3 * b.volume / (4 * M_PI));
-  b.spheres = {{Vec3{}, r}};
-  b.inertia_per_density = Vec3{1, 1, 1} * (0.4 * b.volume * r * r);
-  s.block = equivalent_sphere(b);
-  s.bedrock.kn = 4.6e8;
-  s.bedrock.ks = 1.0e8;
-  s.bedrock.mu = mu;
-  s.bedrock.beta_n = beta_n;
-  s.bedrock.beta_s = beta_s;
-  s.max_impacts = 1;
-  return s;
-}
+using rockfall_test::sphere_spec;
 
 // Two triangles, the square [-1, 1]^2 at z = 0: its diagonal runs through the impact point.
 MeshWall two_triangles() {
