@@ -22,7 +22,7 @@ namespace {
 struct TriaxialArgs {
   std::string scenario, out;
   bool envelope = false, sweep = false, quiet = false;
-  double sigma3 = -1, sigma2 = -1;
+  double sigma3 = -1, sigma2 = -1, max_strain = -1;
   int threads = 0;
 };
 
@@ -130,6 +130,9 @@ int triaxial_command(const TriaxialArgs& a) {
       throw std::runtime_error(a.scenario + ": --sigma2 needs path = \"true_triaxial\" in [test]");
     sc.test.sigma2 = a.sigma2;
   }
+  // Stops the loading at this axial strain: enough for E (fitted on 10-50 % of the largest q
+  // reached) at a fraction of a test's cost, as the resolution study uses it.
+  if (a.max_strain > 0) sc.test.max_strain = a.max_strain;
   if (sc.test.path == TriaxialPath::TrueTriaxial) { // before any work: sigma3 <= sigma2 values
     if (sc.test.sigma2 < sc.test.sigma3)
       throw std::runtime_error(a.scenario + ": sigma2 must be >= sigma3 (the x walls carry the "
@@ -239,6 +242,9 @@ void register_triaxial(CLI::App& app) {
                 "Cube: one true triaxial test per [test] sigma2_values; writes sweep.csv/.json");
   cmd->add_option("--sigma3", args->sigma3, "Override the confining stress, Pa (0: uniaxial)");
   cmd->add_option("--sigma2", args->sigma2, "Override the intermediate stress, Pa (true_triaxial)");
+  cmd->add_option(
+      "--max-strain", args->max_strain,
+      "Override [test] max_strain: stop the loading at this axial strain (e.g. 1e-3: E only)");
   cmd->add_option("--threads,-j", args->threads, "OpenMP threads (default: all cores)");
   cmd->add_flag("--quiet,-q", args->quiet, "No report");
   cmd->callback([args] {
