@@ -20,7 +20,7 @@ namespace rl::cli {
 namespace {
 
 struct TriaxialArgs {
-  std::string scenario, out;
+  std::string scenario, out, specimen;
   bool envelope = false, sweep = false, quiet = false;
   double sigma3 = -1, sigma2 = -1, max_strain = -1;
   int threads = 0;
@@ -133,6 +133,13 @@ int triaxial_command(const TriaxialArgs& a) {
   // Stops the loading at this axial strain: enough for E (fitted on 10-50 % of the largest q
   // reached) at a fraction of a test's cost, as the resolution study uses it.
   if (a.max_strain > 0) sc.test.max_strain = a.max_strain;
+  // A saved specimen (DIR/specimen of an earlier run) instead of [specimen]: the same packing
+  // for a second test without generating it again.
+  if (!a.specimen.empty()) {
+    if (!fs::exists(a.specimen + ".json"))
+      throw std::runtime_error("--specimen " + a.specimen + ": no " + a.specimen + ".json");
+    sc.specimen_file = a.specimen;
+  }
   if (sc.test.path == TriaxialPath::TrueTriaxial) { // before any work: sigma3 <= sigma2 values
     if (sc.test.sigma2 < sc.test.sigma3)
       throw std::runtime_error(a.scenario + ": sigma2 must be >= sigma3 (the x walls carry the "
@@ -245,6 +252,9 @@ void register_triaxial(CLI::App& app) {
   cmd->add_option(
       "--max-strain", args->max_strain,
       "Override [test] max_strain: stop the loading at this axial strain (e.g. 1e-3: E only)");
+  cmd->add_option(
+      "--specimen", args->specimen,
+      "Load this saved specimen (stem: DIR/specimen of an earlier run) instead of [specimen]");
   cmd->add_option("--threads,-j", args->threads, "OpenMP threads (default: all cores)");
   cmd->add_flag("--quiet,-q", args->quiet, "No report");
   cmd->callback([args] {
