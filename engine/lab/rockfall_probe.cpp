@@ -8,7 +8,29 @@
 namespace rl {
 
 RockfallProbe::RockfallProbe(RockfallBody body, RockfallProbeOptions opt)
-    : body_(std::move(body)), opt_(opt) {}
+    : body_(std::move(body)), opt_(opt), n_(normalized(opt.normal)) {}
+
+void RockfallProbe::split(RockfallSample& s, const Vec3& n) const {
+  s.vn = dot(s.v, n);
+  s.vt = norm(s.v - n * s.vn);
+  s.ekn = 0.5 * body_.mass * s.vn * s.vn;
+  s.ekt = 0.5 * body_.mass * s.vt * s.vt;
+  // Rotation (and, for a bonded block, the internal vibration): what translation leaves.
+  s.ekr = s.ek - s.ekn - s.ekt;
+}
+
+// Terrain: each touching mesh contact k of a particle adds its normal n_k weighted by the normal
+// part of the particle's mesh force, F.n_k (one contact per particle is the rule; several only in
+// a gully). The impact's normal is the direction of the sum so far.
+void RockfallProbe::accumulate_normal(const Simulation& sim, RockfallImpact& im) {
+  const MeshContacts& mc = sim.mesh_contacts()[std::size_t(opt_.mesh)];
+  for (std::size_t c = 0; c < mc.particle.size(); ++c)
+    for (int k = 0; k < mc.count[c]; ++k) {
+      const Vec3& nk = mc.normal[c * kMeshSlots + std::size_t(k)];
+      im.normal_sum += nk * std::max(0.0, dot(mc.force[c], nk));
+    }
+  if (norm(im.normal_sum) > 0) im.normal = n_ = normalized(im.normal_sum);
+}
 
 RockfallSample RockfallProbe::sample(const Simulation& sim) const {
   RockfallSample s;
@@ -32,16 +54,9 @@ RockfallSample RockfallProbe::sample(const Simulation& sim) const {
     s.v = s.v / m;
     if (body_.particles.size() == 1) s.w = sim.angular_velocity(body_.particles[0]);
   }
-  const Vec3 n = opt_.normal;
-  s.vn = dot(s.v, n);
-  const Vec3 vt = s.v - n * s.vn;
-  s.vt = norm(vt);
   const Ledger L = sim.ledger();
   s.ek = L.kinetic();
-  s.ekn = 0.5 * body_.mass * s.vn * s.vn;
-  s.ekt = 0.5 * body_.mass * s.vt * s.vt;
-  // Rotation (and, for a bonded block, the internal vibration): what translation leaves.
-  s.ekr = s.ek - s.ekn - s.ekt;
+  split(s, n_);
   s.es = L.strain;
   s.eb = L.potential - opt_.reference_potential;
   s.ef = L.dissipated();
@@ -59,6 +74,10 @@ void RockfallProbe::on_start(const Simulation& sim) {
 
 // Coefficients of one impact (Eqs. 10-11 and the field tests' velocity ratios).
 void RockfallProbe::finish_impact(RockfallImpact& im) const {
+  // On a terrain the impact's normal is known only once it is over: all four states are split
+  // along it (on a plane bed this changes nothing).
+  for (RockfallSample* s : {&im.p1, &im.compression, &im.p2, &im.p3})
+    split(*s, im.normal);
   const RockfallSample &a = im.p1, &b = im.p2, &c = im.p3;
   const double vn_in = -a.vn;
   im.e_n = vn_in > 0 ? b.vn / vn_in : 0;
@@ -68,22 +87,34 @@ void RockfallProbe::finish_impact(RockfallImpact& im) const {
   // the tangential part of gravity works on the block in flight; that work (E_b3 below) is
   // taken out so that both coefficients describe the state the impact left, as on a
   // horizontal bed (where E_b3 = 0 and Eqs. 10-11 are literal).
-  const Vec3 g = opt_.gravity, n = opt_.normal;
+  const Vec3 g = opt_.gravity, n = im.normal;
   const Vec3 gt = g - n * dot(g, n);
   im.eb3 = -body_.mass * dot(gt, c.x - b.x);
-  const double e1 = a.eb + a.ek + a.es;
+  // E_b is measured from this impact's own first-contact level (E_b1 = 0, as Eq. 5 sets it for
+  // the first impact): a later impact lower on a slope or terrain would otherwise count the
+  // height lost since the first impact as missing incident energy.
+  const double eb1 = a.eb;
+  const double e1 = a.ek + a.es;
   const double ek3 = c.ekt + c.ekr;
-  const double num_n = b.eb + (b.ek - (ek3 + im.eb3)) + b.es; // Eq. 10
-  const double num_t = im.eb3 + ek3 + c.es;                   // Eq. 11
+  const double num_n = (b.eb - eb1) + (b.ek - (ek3 + im.eb3)) + b.es; // Eq. 10
+  const double num_t = im.eb3 + ek3 + c.es;                           // Eq. 11
   im.rn_energy = e1 > 0 ? std::sqrt(std::max(0.0, num_n) / e1) : 0;
   im.rt_energy = e1 > 0 ? std::sqrt(std::max(0.0, num_t) / e1) : 0;
   im.complete = true;
 }
 
+// In contact on a terrain: the current impact's normal takes this step's contacts in, and the
+// sample is split along it (phase decisions use the normal as known so far).
+void RockfallProbe::follow_normal(const Simulation& sim, RockfallSample& s) {
+  if (opt_.mesh < 0) return;
+  accumulate_normal(sim, impacts_.back());
+  split(s, n_);
+}
+
 void RockfallProbe::on_step(const Simulation& sim) {
   prev_ = last_;
   last_ = sample(sim);
-  const RockfallSample& s = last_;
+  RockfallSample& s = last_;
   max_closure_ = std::max(max_closure_, std::abs(s.total - total0_));
   const bool touching = s.contacts > 0;
   switch (phase_) {
@@ -91,13 +122,16 @@ void RockfallProbe::on_step(const Simulation& sim) {
     if (touching) {
       RockfallImpact im;
       im.p1 = prev_.contacts == 0 ? prev_ : s; // the last state before the contact
+      im.normal = n_;
       impacts_.push_back(im);
       phase_ = Phase::Contact;
+      follow_normal(sim, s);
       if (!have_first_point_) first_point_ = s.x, have_first_point_ = true;
     }
     break;
   case Phase::Contact: {
     RockfallImpact& im = impacts_.back();
+    follow_normal(sim, s);
     if (!im.compression_found && s.vn >= 0) im.compression = s, im.compression_found = true;
     if (!touching) {
       im.p2 = s;
@@ -112,6 +146,7 @@ void RockfallProbe::on_step(const Simulation& sim) {
     if (touching) {
       phase_ = Phase::Contact; // touched again before the rebound limit: the same impact
       rising_ = false;
+      follow_normal(sim, s);
     } else if (s.vn > 0) {
       rising_ = true;
     } else if (rising_) { // normal velocity back to zero after rising: the rebound limit
@@ -184,6 +219,7 @@ double angle_deg(double vn, double vt) {
 nlohmann::json impact_json(const RockfallImpact& im) {
   nlohmann::json j;
   j["complete"] = im.complete;
+  j["normal"] = vec(im.normal); // the bed normal this impact is split along
   j["first_contact"] = sample_json(im.p1);
   if (im.compression_found) j["compression_limit"] = sample_json(im.compression);
   if (im.separations > 0) j["separation"] = sample_json(im.p2);

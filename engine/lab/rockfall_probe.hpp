@@ -9,6 +9,9 @@
 //   first contact (Eq. 5 with E_b0 = m g h), E_f (all dissipation), W_0 = E_b0 + E_k0.
 //   coefficients: R_n^E, R_t^E (Eqs. 10-11) and the field tests' velocity ratios
 //   e_n = v_n,out / v_n,in, e_t = v_t,out / v_t,in (Table 1).
+//   normal: on a plane bed the wall's; on a terrain each impact's own, the force-weighted mean of
+//   the mesh contact normals over its contact steps (sum of F.n_k n_k), so an impact on another
+//   facet of the slope is split along that facet, not along the normal at the release point.
 #pragma once
 
 #include "core/vec3.hpp"
@@ -31,7 +34,7 @@ struct RockfallBody {
 struct RockfallProbeOptions {
   std::size_t wall = 0;
   long mesh = -1;       // >= 0: the bedrock is this mesh wall (terrain), not walls()[wall]
-  Vec3 normal{0, 0, 1}; // bedrock normal
+  Vec3 normal{0, 0, 1}; // bedrock normal (terrain: until the first contact, then per impact)
   Vec3 gravity{0, 0, -9.81};
   double reference_potential = 0; // ledger potential at the first-contact level (E_b = 0)
   int max_impacts = 0;
@@ -57,6 +60,8 @@ struct RockfallImpact {
   double e_n = 0, e_t = -1; // velocity ratios (e_t < 0: undefined, no tangential incidence)
   double rn_energy = 0, rt_energy = 0; // Eqs. 10-11
   double eb3 = 0;                      // tangential gravity work in flight, removed (see .cpp)
+  Vec3 normal;                         // the normal the impact is split along (unit)
+  Vec3 normal_sum;                     // terrain: sum of F.n_k n_k over the contact steps, N
 };
 
 class RockfallProbe : public Probe {
@@ -77,6 +82,9 @@ public:
 
 private:
   RockfallSample sample(const Simulation& sim) const;
+  void split(RockfallSample& s, const Vec3& n) const; // normal/tangential parts along n
+  void accumulate_normal(const Simulation& sim, RockfallImpact& im);
+  void follow_normal(const Simulation& sim, RockfallSample& s);
   void finish_impact(RockfallImpact& im) const;
 
   enum class Phase { FreeFall, Contact, Flight };
@@ -84,6 +92,7 @@ private:
   RockfallProbeOptions opt_;
   Phase phase_ = Phase::FreeFall;
   RockfallSample last_, prev_;
+  Vec3 n_; // the normal samples are split along now (the current impact's on a terrain)
   std::vector<RockfallImpact> impacts_;
   double w0_ = 0, total0_ = 0, max_closure_ = 0;
   bool rising_ = false; // moving away from the bed since the last separation

@@ -66,6 +66,111 @@ TEST(RockfallTerrain, TwoTrianglePlaneMatchesThePlaneWall) {
   }
 }
 
+// A plane through the origin with unit normal (sin t, 0, cos t) as a square of two triangles,
+// half-width w (m): the mesh twin of the plane wall tilted by t about y.
+MeshWall inclined_plane(double tilt, double w) {
+  auto z = [&](double x) { return -x * std::tan(tilt); };
+  MeshWall m;
+  m.vertices = {{-w, -w, z(-w)}, {w, -w, z(w)}, {w, w, z(w)}, {-w, w, z(-w)}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+// Per-impact coefficients on a terrain are split along that impact's own contact normal: an
+// inclined plane as a mesh gives the coefficients of the tilted plane wall, and the impact normal
+// is the plane's. Two blocks: the lobed clump (friction, damping, rotation; its first impact: the
+// second is a rocking multi-contact one, where round-off differences between the two contact
+// geometries grow to ~3e-7), and a rough damped sphere over two impacts.
+TEST(RockfallTerrain, InclinedMeshPlaneMatchesTheTiltedPlaneWall) {
+  const double tilt = 30 * M_PI / 180;
+  for (int block = 0; block < 2; ++block) {
+    RockfallSpec plane = block == 0 ? rockfall_test::lobed_block(1) : sphere_spec(0.09, 0.14, 0.6);
+    plane.incident_angle = 60; // the wall tilted by 30 deg about y
+    plane.drop_height = 0.3;
+    plane.max_impacts = block == 0 ? 1 : 2;
+    plane.region_lengths = 100; // the second impact is further down the slope
+    RockfallSpec mesh = plane;
+    mesh.incident_angle = 90;
+    mesh.terrain = inclined_plane(tilt, 3.0);
+    // Start both from the same point: the terrain rule puts the lowest point `height` above the
+    // ground vertically below, the plane rule a vertical fall of `height` before contact.
+    mesh.drop_height += rockfall_setup(plane).start.z - rockfall_setup(mesh).start.z;
+    ASSERT_NEAR(rockfall_setup(mesh).start.z, rockfall_setup(plane).start.z, 1e-12);
+    const auto p = run_rockfall(plane), m = run_rockfall(mesh);
+    const auto &ip = p.summary["results"]["rockfall"]["impacts"],
+               &im = m.summary["results"]["rockfall"]["impacts"];
+    ASSERT_GE(ip.size(), std::size_t(plane.max_impacts));
+    ASSERT_GE(im.size(), std::size_t(plane.max_impacts));
+    for (int k = 0; k < plane.max_impacts; ++k) {
+      ASSERT_TRUE(ip[k]["complete"].get<bool>());
+      ASSERT_TRUE(im[k]["complete"].get<bool>());
+      for (const char* c : {"e_normal", "e_tangential", "Rn_E", "Rt_E", "contact_duration"}) {
+        const double a = ip[k][c].get<double>(), b = im[k][c].get<double>();
+        std::printf("%s impact %d %s: plane wall %.9g mesh %.9g\n", block == 0 ? "clump" : "sphere",
+                    k + 1, c, a, b);
+        EXPECT_NEAR(b, a, 1e-9 * std::abs(a)) << "block " << block << " impact " << k + 1 << c;
+      }
+      for (int q = 0; q < 3; ++q)
+        EXPECT_NEAR(im[k]["normal"][q].get<double>(),
+                    (q == 0   ? std::sin(tilt)
+                     : q == 2 ? std::cos(tilt)
+                              : 0.0),
+                    1e-12);
+    }
+  }
+}
+
+// A kink: a 30 deg facet (x < 0) running into a flat one (x > 0). A frictionless damped sphere
+// released over the slope bounces down onto the flat: each impact is split along its own
+// facet's normal, so both give the spring-dashpot restitution and keep their tangential speed
+// (the old fixed normal, the slope's, mixed the flat impact's parts).
+TEST(RockfallTerrain, KinkedTerrainSplitsEachImpactAlongItsFacet) {
+  const double tilt = 30 * M_PI / 180, zeta = 0.09;
+  RockfallSpec s = sphere_spec(zeta, 0.0, 0.0);
+  s.incident_angle = 90;
+  s.terrain.vertices = {{-2, -1, 2 * std::tan(tilt)}, {0, -1, 0}, {0, 1, 0},
+                        {-2, 1, 2 * std::tan(tilt)},  {2, -1, 0}, {2, 1, 0}};
+  s.terrain.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  s.release_x = -0.3;
+  s.drop_height = 0.3;
+  s.max_impacts = 2;
+  s.duration = 1.5;
+  const auto o = run_rockfall(s);
+  const auto& im = o.summary["results"]["rockfall"]["impacts"];
+  ASSERT_GE(im.size(), 2u) << o.summary["results"].dump(1);
+  const double e = std::exp(-M_PI * zeta / std::sqrt(1 - zeta * zeta));
+  const Vec3 facet[2] = {{std::sin(tilt), 0, std::cos(tilt)}, {0, 0, 1}};
+  for (int k = 0; k < 2; ++k) {
+    const auto& i = im[k];
+    ASSERT_TRUE(i["complete"].get<bool>()) << k;
+    const Vec3 n{i["normal"][0].get<double>(), i["normal"][1].get<double>(),
+                 i["normal"][2].get<double>()};
+    std::printf("impact %d at x = %.3f: normal (%.6f, %.6f, %.6f), e_n %.6f (spring-dashpot "
+                "%.6f), e_t %.9f, Rn_E %.6f, Rt_E %.6f\n",
+                k + 1, i["first_contact"]["position"][0].get<double>(), n.x, n.y, n.z,
+                i["e_normal"].get<double>(), e, i["e_tangential"].get<double>(),
+                i["Rn_E"].get<double>(), i["Rt_E"].get<double>());
+    EXPECT_NEAR(norm(n - facet[k]), 0.0, 1e-9) << "impact " << k + 1;
+    EXPECT_NEAR(i["e_normal"].get<double>() / e, 1.0, 5e-3) << "impact " << k + 1;
+    // Frictionless: only gravity's pull along the facet, g_t, changes the tangential speed during
+    // the contact (g sin 30 deg on the slope, nothing on the flat).
+    const double th = i["incident_angle_deg"].get<double>() * M_PI / 180;
+    const double vt_in = i["incident_speed"].get<double>() * std::cos(th);
+    const double gt = 9.81 * (k == 0 ? std::sin(tilt) : 0.0);
+    const double et = 1 + gt * i["contact_duration"].get<double>() / vt_in;
+    EXPECT_NEAR(i["e_tangential"].get<double>(), et, 1e-5) << "impact " << k + 1;
+    // The tangential energy is all kept, the normal part by e_n^2 (Eqs. 10-11 with the incidence
+    // theta from the facet: R_t^E = e_t cos theta, R_n^E = e_n sin theta; the latter to the
+    // block's small drop during the contact, E_b2 - E_b1).
+    EXPECT_NEAR(i["Rt_E"].get<double>(), i["e_tangential"].get<double>() * std::cos(th), 1e-4)
+        << "impact " << k + 1;
+    EXPECT_NEAR(i["Rn_E"].get<double>(), i["e_normal"].get<double>() * std::sin(th), 2e-3)
+        << "impact " << k + 1;
+  }
+  EXPECT_LT(im[0]["first_contact"]["position"][0].get<double>(), 0.0); // on the slope
+  EXPECT_GT(im[1]["first_contact"]["position"][0].get<double>(), 0.1); // on the flat
+}
+
 // The lobed clump of engine_checks.cpp (friction, damping, rotation) thrown onto the slope.
 RockfallSpec lobed_on_terrain(int threads, double duration) {
   RockfallSpec s = rockfall_test::lobed_block(threads);
