@@ -78,6 +78,10 @@ void read_bond(Table& t, RockfallSpec& r) {
   b.tan_phi_r = t.non_negative("friction", r.rock.friction);
   b.beta_n = t.non_negative("damping_normal", 0);
   b.beta_s = t.non_negative("damping_shear", 0);
+  // Which pairs are bonded (gap in mean radii) and whether the grains' spring acts from the
+  // bonded separation while the cement holds (engine/bond/parallel_bond.hpp).
+  r.bond_gap = t.non_negative("gap", 0.1);
+  r.bond_welded = t.choice("grains", "welded", {"welded", "touching"}) == "welded";
   t.finish();
 }
 

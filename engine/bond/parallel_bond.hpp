@@ -15,7 +15,7 @@
 // translational stiffness, so keep a safety factor (see docs/TRIAXIAL.md).
 //
 // State: fn = cement normal force, fs = cement shear force, moment = cement moment (on j);
-// aux[0..2] = shear force of the grains' contact, aux[3] = its normal force.
+// aux[0] = gap at bonding (Simulation::add_bond), aux[1..3] = shear force of the grains' contact.
 #pragma once
 
 #include "bond/bond_kernel.hpp"
@@ -37,25 +37,42 @@ inline ParallelBondSection parallel_bond_section(const BondParams& p, double ri,
           0.5 * std::numbers::pi * R2 * R2};
 }
 
+// BondParams::extra[kParallelBondWelded] = 1: while the cement is intact the grains' own spring
+// acts from the bonded separation g0 (aux[0], set at bonding) in tension as in compression, with
+// no slip: the grains are welded by the cement, so the intact pair has the normal stiffness
+// kn + kn_bar A (and ks + ks_bar A in shear), as the slightly overlapping bonded balls of a PFC
+// assembly have for small strains about their installed state (thesis ch. IV Eq. 21 gives kn,
+// ks and kn_bar, ks_bar for contacting particles). Without it (0, default: the PBM of ch. I)
+// the grains push only while they overlap, and a packing bonded across gaps is carried by the
+// cement alone (kn_bar A ~ kn / 20 with Table 3). After breakage both conventions leave the
+// compression-only Coulomb contact. Failure is judged on the cement's stresses in both.
+inline constexpr int kParallelBondWelded = 0;
+
+inline bool parallel_bond_welded(const BondParams& p) {
+  return p.extra[kParallelBondWelded] != 0;
+}
+
 // The grains' linear contact of a parallel-bonded pair: compression only, Coulomb slip with
-// tan_phi_r. Fills r.force (elastic part), e_strain, de_fric; shear kept in s.aux[0..2].
+// tan_phi_r, or welded (above) while the cement is intact. Fills r.force (elastic part),
+// e_strain, de_fric; shear kept in s.aux[1..3] (aux[0] is the gap at bonding, Simulation).
 inline void parallel_bond_grain_contact(const BondKinematics& k, const BondParams& p, BondState& s,
-                                        BondResult& r, const Vec3& vs) {
-  Vec3 fs{s.aux[0], s.aux[1], s.aux[2]};
-  if (k.gap >= 0) {
+                                        BondResult& r, const Vec3& vs, bool welded) {
+  Vec3 fs{s.aux[1], s.aux[2], s.aux[3]};
+  const double u = welded ? k.gap - s.aux[0] : k.gap;
+  if (u >= 0 && !welded) {
     if (p.ks > 0) r.de_fric += 0.5 * norm2(fs) / p.ks;
-    s.aux[0] = s.aux[1] = s.aux[2] = s.aux[3] = 0;
+    s.aux[1] = s.aux[2] = s.aux[3] = 0;
     return;
   }
-  const double fn = -p.kn * k.gap;
+  const double fn = -p.kn * u;
   const Vec3 fs_old = rotate_shear_into_plane(fs, k.n, k.w_twist, k.dt);
   fs = fs_old - vs * (p.ks * k.dt);
   const double cap = p.tan_phi_r * fn, f2 = norm2(fs);
-  if (f2 > cap * cap) {
+  if (!welded && f2 > cap * cap) {
     fs *= f2 > 0 ? cap / std::sqrt(f2) : 0.0;
     r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt); // consistent with the ledger
   }
-  s.aux[0] = fs.x, s.aux[1] = fs.y, s.aux[2] = fs.z, s.aux[3] = fn;
+  s.aux[1] = fs.x, s.aux[2] = fs.y, s.aux[3] = fs.z;
   r.force += k.n * fn + fs;
   r.e_strain += 0.5 * fn * fn / p.kn + (p.ks > 0 ? 0.5 * norm2(fs) / p.ks : 0);
 }
@@ -82,8 +99,15 @@ struct ParallelBond {
     r.e_strain = 0;
     if (intact) {
       const ParallelBondSection c = parallel_bond_section(p, k.ri, k.rj);
-      // Cement: incremental force and moment, kept in the rotating bond frame.
-      s.fn -= p.kn_bar * c.area * vn * k.dt;
+      // Cement: incremental force and moment, kept in the rotating bond frame; welded, the
+      // normal force is taken from the gap since bonding (aux[0]) instead. An incremental normal
+      // force drifts in a spinning body: v_rel is half a step older than n, so a rigid rotation
+      // w reads as an opening speed L w^2 dt / 2 every step (a 5x5x5 block of 1 cm grains at
+      // 10 rad/s built ~0.08 N, 1 % of Table 3's strength, per 0.01 s; tests/rockfall).
+      if (parallel_bond_welded(p))
+        s.fn = -p.kn_bar * c.area * (k.gap - s.aux[0]);
+      else
+        s.fn -= p.kn_bar * c.area * vn * k.dt;
       s.fs = rotate_shear_into_plane(s.fs, k.n, k.w_twist, k.dt) - vs * (p.ks_bar * c.area * k.dt);
       const double mt_old = dot(s.moment, k.n);
       Vec3 mb = rotate_shear_into_plane(s.moment - k.n * mt_old, k.n, k.w_twist, k.dt);
@@ -106,9 +130,17 @@ struct ParallelBond {
         r.e_released = parallel_bond_energy(p, c, s, k.n);
         s.fn = 0;
         s.fs = s.moment = Vec3{};
+        if (parallel_bond_welded(p)) {
+          // The welded grain spring's normal part lets go too: from -kn (gap - g0) to the
+          // overlap's -kn gap (or nothing); the shear's drop to the friction cap is counted by
+          // the slip below.
+          const double fw = -p.kn * (k.gap - s.aux[0]), fu = k.gap < 0 ? -p.kn * k.gap : 0.0;
+          r.e_released += 0.5 * (fw * fw - fu * fu) / p.kn;
+        }
       }
     }
-    parallel_bond_grain_contact(k, p, s, r, vs);
+    const bool welded = intact && r.broke == BreakMode::None && parallel_bond_welded(p);
+    parallel_bond_grain_contact(k, p, s, r, vs, welded);
     r.intact_after = intact && r.broke == BreakMode::None;
     const Vec3 fd = bond_dashpot(k, p, true);
     r.de_visc = -0.5 * dot(s.damp + fd, k.v_rel) * k.dt;

@@ -1,9 +1,11 @@
 #include "lab/rockfall.hpp"
 
 #include "bond/bond_registry.hpp"
+#include "bond/parallel_bond.hpp"
 #include "contact/registry.hpp"
 #include "core/error.hpp"
 #include "core/simulation.hpp"
+#include "lab/calibration.hpp"
 #include "lab/rockfall_probe.hpp"
 #include "lab/run.hpp"
 #include "record/history.hpp"
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
 #include <optional>
 
 namespace rl {
@@ -69,13 +72,112 @@ double bounding_radius(const RockfallBlock& b) {
   return r;
 }
 
+} // namespace
+
+// The bonded block's bonds (thesis §4.3: parallel bonds between contacting particles). The
+// packed fill leaves each sphere touching at least one neighbour (geometry/fill: grown into
+// contact), not all its near neighbours, so "touching" is a gap rule: every pair closer than
+// gap_ratio x the mean radius. A sphere or cluster the rule leaves unconnected would be a loose
+// rattler inside the block: the closest pairs joining different clusters are bonded too
+// (Kruskal over the pairs by gap), so the bonds make one body.
+RockfallBondSelection select_block_bonds(const std::vector<ClumpMember>& s, double gap_ratio) {
+  RockfallBondSelection out;
+  const std::size_t n = s.size();
+  double rmean = 0;
+  for (const auto& m : s)
+    rmean += m.radius / double(n);
+  struct Pair {
+    double gap;
+    std::uint32_t i, j;
+  };
+  std::vector<Pair> cand;
+  const double reach = std::max(gap_ratio, 1.0) * rmean; // bridges may reach one radius
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j) {
+      const double g = norm(s[j].offset - s[i].offset) - s[i].radius - s[j].radius;
+      if (g < reach) cand.push_back({g, i, j});
+    }
+  std::sort(cand.begin(), cand.end(), [](const Pair& a, const Pair& b) {
+    return a.gap != b.gap ? a.gap < b.gap : (a.i != b.i ? a.i < b.i : a.j < b.j);
+  });
+  std::vector<std::uint32_t> root(n);
+  std::iota(root.begin(), root.end(), 0u);
+  auto find = [&](std::uint32_t a) {
+    while (root[a] != a)
+      a = root[a] = root[root[a]];
+    return a;
+  };
+  std::vector<int> degree(n, 0);
+  std::size_t components = n;
+  for (const Pair& p : cand) {
+    const std::uint32_t a = find(p.i), b = find(p.j);
+    const bool rule = p.gap < gap_ratio * rmean;
+    if (!rule && a == b) continue;
+    if (rule) ++degree[p.i], ++degree[p.j];
+    if (!rule) ++out.bridges;
+    if (a != b) root[a] = b, --components;
+    out.pairs.push_back({p.i, p.j});
+  }
+  for (int d : degree)
+    out.isolated_by_rule += d == 0;
+  std::sort(out.pairs.begin(), out.pairs.end());
+  out.components = components;
+  out.coordination = n > 0 ? 2.0 * double(out.pairs.size()) / double(n) : 0;
+  out.mean_radius = rmean;
+  return out;
+}
+
+namespace {
+
+// The bonded block's bonds through the run: the largest normal strain of an intact bond,
+// (gap - g0) / (r_i + r_j), in tension and in compression, and the largest cement stresses against
+// their strengths (sigma / sigma_bar, tau / tau_bar; bond/parallel_bond.hpp), before the first
+// bed contact (free flight: a rigid body is not strained) and over the whole run.
+struct BondWatch {
+  double strain_tension = 0, strain_compression = 0, sigma_ratio = 0, tau_ratio = 0;
+};
+
+void watch_bonds(const Simulation& sim, BondWatch& w) {
+  const BondList& B = sim.bonds();
+  const Particles& P = sim.particles();
+  if (B.size() == 0) return;
+  const BondParams& p = sim.scene().bond_groups[0];
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    if (!B.intact[b]) continue;
+    const auto i = B.i[b], j = B.j[b];
+    const Vec3 d = P.pos[j] - P.pos[i];
+    const double len = norm(d);
+    const double e =
+        (len - P.radius[i] - P.radius[j] - B.state[b].aux[0]) / (P.radius[i] + P.radius[j]);
+    w.strain_tension = std::max(w.strain_tension, e);
+    w.strain_compression = std::max(w.strain_compression, -e);
+    const ParallelBondSection c = parallel_bond_section(p, P.radius[i], P.radius[j]);
+    const Vec3 n = d / len;
+    const BondState& st = B.state[b];
+    const double mt = dot(st.moment, n);
+    const double mb = norm(st.moment - n * mt);
+    const double sigma = -st.fn / c.area + mb * c.radius / c.inertia;
+    const double tau = norm(st.fs) / c.area + std::abs(mt) * c.radius / c.polar;
+    w.sigma_ratio = std::max(w.sigma_ratio, sigma / p.sigma_bar);
+    w.tau_ratio = std::max(w.tau_ratio, tau / p.tau_bar);
+  }
+}
+
+nlohmann::json watch_json(const BondWatch& w) {
+  return {{"max_strain_tension", w.strain_tension},
+          {"max_strain_compression", w.strain_compression},
+          {"max_sigma_over_strength", w.sigma_ratio},
+          {"max_tau_over_strength", w.tau_ratio}};
+}
+
 // The run: fine steps (t_c / contact_steps) near the bed, the engine's critical step in free
 // flight, where the block feels gravity alone. Leapfrog is exact for constant acceleration, and
 // the half-step velocity is moved to the new step's half step (v += g (dt_old - dt_new) / 2) so
 // the switch costs nothing. Writes history.csv and snapshots when out.dir is set.
 std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
                  const RockfallBlock& b, const RockfallSpec& spec, const Vec3& n,
-                 const RockfallOutput& out, RunOutcome& o) {
+                 const RockfallOutput& out, RunOutcome& o, BondWatch watch[2]) {
+  bool touched = false;
   namespace fs = std::filesystem;
   const double dt_fine = sim.dt();
   const double dt_coarse = std::max(dt_fine, 0.9 * sim.critical_dt());
@@ -151,6 +253,10 @@ std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
         }
       }
       sim.step();
+      if (b.kind == RockfallBlockKind::Bonded) {
+        touched = touched || bed_contacts() > 0;
+        watch_bonds(sim, watch[touched ? 1 : 0]);
+      }
       bool stop = false;
       for (auto& p : probes) {
         p->on_step(sim);
@@ -270,6 +376,7 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
   scene.materials.push_back(rock);
 
   const double mass = spec.density * b.volume;
+  RockfallBondSelection bond_selection;
   RockfallBody body;
   body.mass = mass;
   body.equivalent_length = b.equivalent_length();
@@ -297,7 +404,32 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
     }
     BondParams bp = spec.bond;
     bp.name = "block";
+    bp.extra[kParallelBondWelded] = spec.bond_welded ? 1 : 0;
+    double rmax = 0;
+    for (const auto& m : b.spheres)
+      rmax = std::max(rmax, m.radius);
+    if (bp.kr == 0) bp.kr = calib::parallel_bond_kr(bp, rmax); // for the critical step
     scene.bond_groups.push_back(bp);
+    const int pb = bond_model_index("parallel_bond");
+    if (pb < 0) throw SceneError("rockfall: the parallel_bond model is not registered");
+    bond_selection = select_block_bonds(b.spheres, spec.bond_gap);
+    BondList& B = scene.bonds;
+    const Particles& P = scene.particles;
+    for (const auto& [bi, bj] : bond_selection.pairs) {
+      const std::uint32_t i = body.particles[bi], j = body.particles[bj];
+      B.i.push_back(std::min(i, j));
+      B.j.push_back(std::max(i, j));
+      B.model.push_back(std::uint8_t(pb));
+      B.group.push_back(0);
+      B.family.push_back(BondFamily::Matrix);
+      B.intact.push_back(1);
+      BondState st; // force-free at bonding, as Simulation::add_bond
+      st.aux[0] = std::max(norm(P.pos[j] - P.pos[i]) - P.radius[i] - P.radius[j], 0.0);
+      B.state.push_back(st);
+      B.force.push_back({});
+      B.torque_i.push_back({});
+      B.torque_j.push_back({});
+    }
     break;
   }
   }
@@ -329,13 +461,6 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
     const double tc = M_PI * std::sqrt(mass / spec.bedrock.kn);
     if (tc / spec.contact_steps < sim.dt()) sim.set_time_step(tc / spec.contact_steps);
   }
-  if (b.kind == RockfallBlockKind::Bonded) {
-    const int pb = bond_model_index("parallel_bond");
-    if (pb < 0) throw SceneError("rockfall: the parallel_bond model is not registered");
-    // The packed fill grows spheres until they touch on a voxel grid (d_min / 5): neighbours are
-    // within a fraction of the skin, bonded force-free across their gap.
-    sim.bond_contacts(0.9 * sim.skin(), std::uint8_t(pb), 0);
-  }
 
   RockfallProbeOptions po;
   po.wall = 0;
@@ -355,7 +480,8 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
   RockfallOutcome result;
   RunOutcome o;
   const auto t0 = std::chrono::steady_clock::now();
-  o.status = loop(sim, probes, b, spec, u.normal, out, o);
+  BondWatch watch[2]; // before the first bed contact, after it
+  o.status = loop(sim, probes, b, spec, u.normal, out, o, watch);
   o.steps = sim.steps();
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.summary = summary(sim, probes, o);
@@ -369,6 +495,21 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
                              {"equivalent_length", bj.equivalent_length()},
                              {"source", bj.source},
                              {"bonds", sim.bonds().size()}};
+  if (b.kind == RockfallBlockKind::Bonded) {
+    std::size_t broken = 0;
+    for (auto in : sim.bonds().intact)
+      broken += in == 0;
+    result.summary["block"]["bonded"] = {{"gap_rule_mean_radii", spec.bond_gap},
+                                         {"mean_radius", bond_selection.mean_radius},
+                                         {"coordination", bond_selection.coordination},
+                                         {"isolated_by_gap_rule", bond_selection.isolated_by_rule},
+                                         {"bridges", bond_selection.bridges},
+                                         {"components", bond_selection.components},
+                                         {"grains_welded", spec.bond_welded},
+                                         {"bonds_broken", broken},
+                                         {"free_flight", watch_json(watch[0])},
+                                         {"after_first_contact", watch_json(watch[1])}};
+  }
   result.summary["time_steps"] = {
       {"fine", fine_dt}, {"coarse_free_flight", std::max(fine_dt, 0.9 * sim.critical_dt())}};
   result.summary["setup"] = {{"bed_normal", {u.normal.x, u.normal.y, u.normal.z}},

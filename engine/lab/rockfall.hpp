@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rl {
@@ -45,6 +46,8 @@ struct RockfallSpec {
   // the member's own share of it (true; SceneOptions::dashpot_member_mass, docs/ROCKFALL.md).
   bool dashpot_member_mass = false;
   BondParams bond;            // parallel bond of a Bonded block (Table 3)
+  double bond_gap = 0.1;      // Bonded: pairs closer than this x the mean radius are bonded
+  bool bond_welded = true;    // Bonded: grains welded while intact (bond/parallel_bond.hpp)
   double drop_height = 1.6;   // m, vertical free fall to the first contact (thesis §4.2)
   double incident_angle = 90; // deg between the trajectory and the bedrock surface (90: normal)
   double incident_speed = 0;  // m/s at first contact; 0: from the drop height (free fall)
@@ -71,6 +74,18 @@ struct RockfallSpec {
   Vec3 throw_velocity;                 // m/s
   bool has_terrain() const { return !terrain.triangles.empty(); }
 };
+
+// The bonds of a Bonded block: every pair of spheres closer than gap_ratio x the mean radius,
+// plus the closest pairs joining what that leaves apart (`bridges`), so the block is one body.
+struct RockfallBondSelection {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs; // sphere indices, i < j, sorted
+  std::size_t isolated_by_rule = 0; // spheres the gap rule alone leaves without a bond
+  std::size_t bridges = 0;          // pairs added to connect clusters
+  std::size_t components = 0;       // bond clusters at the end (1: one body)
+  double coordination = 0;          // 2 bonds / spheres
+  double mean_radius = 0;           // m
+};
+RockfallBondSelection select_block_bonds(const std::vector<ClumpMember>& spheres, double gap_ratio);
 
 // Drop geometry derived from the spec: the bedrock normal and the block's start.
 struct RockfallSetup {

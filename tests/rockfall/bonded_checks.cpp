@@ -1,0 +1,236 @@
+// The bonded-sphere block (thesis ch. IV §4.3: parallel bonds, Table 3) as a physical model:
+// (a) a welded parallel bond gives a chain the stiffness kn + kn_bar A: its free vibration is
+// the discrete chain's modal solution; (b) the lab's bond selection makes one body of a fill;
+// (c) a bonded block in free flight with spin is not strained and does not break with Table 3
+// strengths; (d) on impact its ledger closes (Eq. 4) and its R_n^E is compared with the rigid
+// clump of the same spheres.
+#include "bond/bond_registry.hpp"
+#include "bond/parallel_bond.hpp"
+#include "core/simulation.hpp"
+#include "lab/rockfall.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace {
+
+using namespace rl;
+
+// Table 3 parallel bond and grains (N/m, Pa/m, Pa).
+BondParams table3_bond(double strength_scale = 1) {
+  BondParams b;
+  b.name = "block";
+  b.kn = 6.0e8, b.ks = 2.4e8;
+  b.kn_bar = 3.0e11, b.ks_bar = 1.2e11;
+  b.sigma_bar = 1.0e5 * strength_scale, b.tau_bar = 0.5e5 * strength_scale;
+  b.radius_multiplier = 1;
+  b.tan_phi_r = 0.6;
+  return b;
+}
+
+// (a) N equal spheres in a row along x, touching, welded parallel bonds, no gravity; each moves
+// at first with v_i = rate (x_i - x_c). Linear theory of the free-free chain of masses m and
+// springs K = kn + kn_bar A: modes phi_k(i) = cos(k pi (i + 1/2) / N), omega_k = 2 sqrt(K / m)
+// sin(k pi / 2N); the end-to-end stretch is sum_k c_k sin(omega_k t) / omega_k.
+TEST(RockfallBonded, WeldedChainVibratesWithTheBondStiffness) {
+  const int N = 8;
+  const double r = 0.005, rho = 2390, rate = 0.01; // 1/s: strains ~1e-6
+  for (bool welded : {true, false}) {
+    Scene sc;
+    Material m;
+    m.kn = 6.0e8, m.ks = 2.4e8, m.friction = 0.6;
+    sc.materials.push_back(m);
+    sc.options.gravity = {};
+    sc.options.threads = 1;
+    sc.options.safety_factor = 0.02; // leapfrog phase error (w dt)^2 / 24 ~ 1e-5 on mode 1
+    const double xc = (N - 1) * r;
+    for (int i = 0; i < N; ++i)
+      sc.particles.add({2 * r * i, 0, 0}, r, rho, 0, 3, {rate * (2 * r * i - xc), 0, 0});
+    BondParams b = table3_bond(1e6); // unbreakable here
+    b.extra[kParallelBondWelded] = welded ? 1 : 0;
+    sc.bond_groups.push_back(b);
+    Simulation sim(std::move(sc));
+    for (int i = 0; i + 1 < N; ++i)
+      sim.add_bond(std::uint32_t(i), std::uint32_t(i + 1),
+                   std::uint8_t(bond_model_index("parallel_bond")), 0);
+    const double mass = sim.particles().mass[0];
+    const double K = (welded ? b.kn : 0.0) + b.kn_bar * M_PI * r * r;
+    std::vector<double> c(N, 0.0), w(N, 0.0);
+    for (int k = 1; k < N; ++k) {
+      auto phi = [&](int i) { return std::cos(k * M_PI * (i + 0.5) / N); };
+      double proj = 0;
+      for (int i = 0; i < N; ++i)
+        proj += phi(i) * rate * (2 * r * i - xc);
+      c[k] = (2.0 / N) * proj * (phi(N - 1) - phi(0));
+      w[k] = 2 * std::sqrt(K / mass) * std::sin(k * M_PI / (2 * N));
+    }
+    const double period = 2 * M_PI / w[1];
+    double err = 0, amp = 0;
+    while (sim.time() < 1.5 * period) {
+      sim.step();
+      const double t = sim.time();
+      double theory = 0;
+      for (int k = 1; k < N; ++k)
+        theory += c[k] * std::sin(w[k] * t) / w[k];
+      const auto& x = sim.particles().pos;
+      const double stretch = x[N - 1].x - x[0].x - 2 * r * (N - 1);
+      err = std::max(err, std::abs(stretch - theory));
+      amp = std::max(amp, std::abs(theory));
+    }
+    std::printf("%s chain: K = %.4g N/m, first period %.4g s, max |stretch - theory| = %.2e of "
+                "the amplitude %.3g m\n",
+                welded ? "welded" : "touching", K, period, err / amp, amp);
+    if (welded)
+      EXPECT_LT(err, 2e-3 * amp); // the welded pair is kn + kn_bar A both ways
+    else
+      EXPECT_GT(err, 0.1 * amp); // touching grains stiffen compression only: not linear
+  }
+}
+
+// A simple cubic lattice of n^3 equal touching spheres of radius r (body frame, centred): a
+// block whose every face neighbour is at gap 0 and whose next neighbours are 0.83 r apart.
+RockfallBlock lattice_block(int n, double r, RockfallBlockKind kind) {
+  RockfallBlock b;
+  b.kind = kind;
+  const double d = 2 * r, c = 0.5 * (n - 1) * d;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        b.spheres.push_back({{i * d - c, j * d - c, k * d - c}, r});
+  b.volume = std::pow(n * d, 3); // each sphere carries its cell's mass
+  // Inertia of the spheres (the bonded block's own mass distribution) per unit block density:
+  // point masses of V/N each plus their own 2/5 m r^2.
+  const double mv = b.volume / double(b.spheres.size());
+  double I = 0;
+  for (const auto& s : b.spheres)
+    I += mv * (s.offset.y * s.offset.y + s.offset.z * s.offset.z) + 0.4 * mv * r * r;
+  b.inertia_per_density = {I, I, I};
+  b.source = "simple cubic lattice";
+  return b;
+}
+
+// (b) The gap rule bonds the six face neighbours of the lattice and nothing else; a lone sphere
+// beyond the rule is bridged to its closest neighbour, so the block is one body.
+TEST(RockfallBonded, BondSelectionMakesOneBody) {
+  RockfallBlock b = lattice_block(4, 0.005, RockfallBlockKind::Bonded);
+  RockfallBondSelection s = select_block_bonds(b.spheres, 0.1);
+  EXPECT_EQ(s.pairs.size(), 3u * 4 * 4 * 3); // 3 directions x 16 rows x 3 bonds
+  EXPECT_EQ(s.components, 1u);
+  EXPECT_EQ(s.bridges, 0u);
+  b.spheres.push_back({{0.04, 0, 0}, 0.005}); // 0.0175 m from the nearest face: 3.5 r of gap
+  s = select_block_bonds(b.spheres, 0.1);
+  EXPECT_EQ(s.isolated_by_rule, 1u);
+  EXPECT_EQ(s.bridges, 0u); // beyond one radius: not bridged, reported as a second body
+  EXPECT_EQ(s.components, 2u);
+  b.spheres.back().offset = {0.025, 0.0075, 0.0075}; // gap 0.35 r to the nearest corner sphere
+  s = select_block_bonds(b.spheres, 0.1);
+  EXPECT_EQ(s.isolated_by_rule, 1u);
+  EXPECT_EQ(s.bridges, 1u);
+  EXPECT_EQ(s.components, 1u);
+}
+
+RockfallSpec lattice_drop(RockfallBlockKind kind, double strength_scale) {
+  RockfallSpec s;
+  s.block = lattice_block(5, 0.005, kind);
+  s.orientation = normalized(Quat{0.95, 0.12, 0.2, 0.05}); // lands on an edge, not a face
+  s.rock.kn = 6.0e8, s.rock.ks = 2.4e8, s.rock.friction = 0.6;
+  s.bond = table3_bond(strength_scale);
+  s.bedrock.kn = 4.6e8, s.bedrock.ks = 1.0e8, s.bedrock.mu = 0.6;
+  s.bedrock.beta_n = 0.09, s.bedrock.beta_s = 0.14; // Table 3, on each ball's own mass
+  s.dashpot_member_mass = true;                     // the clump twin: the same convention
+  s.threads = 1;
+  return s;
+}
+
+// (c) Free flight with spin: a rigid body is not strained by gravity; the spin's centrifugal
+// stress, about rho w^2 R^2 with R the bounding radius, over the lattice's modulus
+// E = (kn + kn_bar A) / d (simple cubic, along an axis) bounds the bond strain (twice for the
+// sudden start). Table 3's strengths (1e5 Pa) are not approached and nothing breaks.
+TEST(RockfallBonded, FreeFlightKeepsItsShape) {
+  RockfallSpec s = lattice_drop(RockfallBlockKind::Bonded, 1);
+  s.spin = {3, -5, 8}; // rad/s
+  s.drop_height = 5;   // no contact within the run
+  s.duration = 0.03;
+  const auto o = run_rockfall(s);
+  const auto& bb = o.summary["block"]["bonded"];
+  const auto& ff = bb["free_flight"];
+  const double r = 0.005, d = 2 * r, w = norm(s.spin), R = std::sqrt(3.0) * 2.5 * d;
+  const double E = (6.0e8 + 3.0e11 * M_PI * r * r) / d;
+  const double rho = 2390, bound = 2 * rho * w * w * R * R / E;
+  const double et = ff["max_strain_tension"].get<double>();
+  const double ec = ff["max_strain_compression"].get<double>();
+  std::printf("free flight, spin %.1f rad/s: max bond strain %.2e tension, %.2e compression "
+              "(bound %.2e); sigma / sigma_bar %.2e, tau / tau_bar %.2e\n",
+              w, et, ec, bound, ff["max_sigma_over_strength"].get<double>(),
+              ff["max_tau_over_strength"].get<double>());
+  EXPECT_EQ(bb["bonds_broken"].get<int>(), 0);
+  EXPECT_EQ(bb["components"].get<int>(), 1);
+  EXPECT_LT(et, bound);
+  EXPECT_LT(ec, bound);
+  EXPECT_LT(ff["max_sigma_over_strength"].get<double>(), 1.0);
+  EXPECT_LT(ff["max_tau_over_strength"].get<double>(), 1.0);
+  EXPECT_EQ(o.summary["results"]["rockfall"]["impacts"].size(), 0u);
+}
+
+// (d) One impact at 1 m/s on the smooth bed, edge first: the ledger closes (Eq. 4, 0.1 % of
+// W_0) through the bonded block's impact, it rebounds as one body (unbreakable bonds, the thesis'
+// assumption, sec. 4.2), and its coefficients are set beside the rigid clump's of the same
+// spheres, mass, inertia and dashpot convention. The two differ by what the impact dissipates:
+// by the ledger, R_n^2 + R_t^2 = 1 - D / E_1 + E_s3 / E_1 (Eqs. 10-11 on a horizontal bed, D the
+// dissipation up to separation, E_s3 the block's internal strain energy at the rebound limit),
+// and the compliant block slides less on the bed than the rigid one (measured: friction 0.33 vs
+// 0.43 of E_1, dashpots 0.02 vs 0.06; R_n^E 0.42 vs 0.30; docs/ROCKFALL.md).
+TEST(RockfallBonded, ImpactLedgerClosesAndComparesWithTheClump) {
+  double rn[2] = {0, 0}, loss[2] = {0, 0};
+  for (int model = 0; model < 2; ++model) {
+    RockfallSpec s = lattice_drop(model == 0 ? RockfallBlockKind::Bonded : RockfallBlockKind::Clump,
+                                  1e7); // unbreakable
+    s.drop_height = 0.01;
+    s.incident_speed = 1.0;
+    s.max_impacts = 1;
+    s.duration = 0.5;
+    const auto o = run_rockfall(s);
+    const auto& rf = o.summary["results"]["rockfall"];
+    ASSERT_GE(rf["impacts"].size(), 1u);
+    const auto& im = rf["impacts"][0];
+    ASSERT_TRUE(im["complete"].get<bool>());
+    rn[model] = im["Rn_E"].get<double>();
+    const double rt = im["Rt_E"].get<double>();
+    const auto& en = o.summary["energy"];
+    const double e1 = im["first_contact"]["Ek"].get<double>();
+    loss[model] = (en["dissipated_viscous"].get<double>() +
+                   en["dissipated_friction"].get<double>() + en["dissipated_bond"].get<double>()) /
+                  e1;
+    const double es3 = im["rebound_limit"]["Es"].get<double>() / e1;
+    std::printf("%s: Rn_E %.4f Rt_E %.4f e_n %.4f, contact %.3g ms, ledger max %.2e W0, %llu "
+                "steps; of E_1: viscous %.4f, friction %.4f, E_s3 %.4f\n",
+                model == 0 ? "bonded" : "clump ", rn[model], rt, im["e_normal"].get<double>(),
+                1e3 * im["contact_duration"].get<double>(),
+                rf["ledger_closure_relative_to_W0"].get<double>(), (unsigned long long)o.steps,
+                en["dissipated_viscous"].get<double>() / e1,
+                en["dissipated_friction"].get<double>() / e1, es3);
+    EXPECT_LT(rf["ledger_closure_relative_to_W0"].get<double>(), 1e-3);
+    EXPECT_NEAR(rn[model] * rn[model] + rt * rt, 1 - loss[model] + es3, 2e-3);
+    if (model == 0) {
+      EXPECT_EQ(o.summary["block"]["bonded"]["bonds_broken"].get<int>(), 0);
+      const auto& ac = o.summary["block"]["bonded"]["after_first_contact"];
+      std::printf("bonded impact: max bond strain %.2e tension, %.2e compression; cement sigma "
+                  "%.3g, tau %.3g x Table 3 strength\n",
+                  ac["max_strain_tension"].get<double>(),
+                  ac["max_strain_compression"].get<double>(),
+                  ac["max_sigma_over_strength"].get<double>() * 1e7,
+                  ac["max_tau_over_strength"].get<double>() * 1e7);
+      // Table 3's strengths (1e5, 0.5e5 Pa) would not survive even this 1 m/s impact.
+      EXPECT_GT(ac["max_sigma_over_strength"].get<double>() * 1e7, 1.0);
+    }
+  }
+  std::printf("Rn_E bonded %.4f vs clump %.4f; dissipated %.4f vs %.4f of E_1\n", rn[0], rn[1],
+              loss[0], loss[1]);
+  EXPECT_LT(loss[0], loss[1]);
+  EXPECT_GT(rn[0], rn[1]);
+}
+
+} // namespace
