@@ -141,38 +141,48 @@ RockfallSpec lattice_drop(RockfallBlockKind kind, double strength_scale) {
   s.bedrock.kn = 4.6e8, s.bedrock.ks = 1.0e8, s.bedrock.mu = 0.6;
   s.bedrock.beta_n = 0.09, s.bedrock.beta_s = 0.14; // Table 3, on each ball's own mass
   s.dashpot_member_mass = true;                     // the clump twin: the same convention
+  s.bond.beta_n = 0.09, s.bond.beta_s = 0.14;       // Table 3's particle damping, in the block
   s.threads = 1;
   return s;
 }
 
-// (c) Free flight with spin: a rigid body is not strained by gravity; the spin's centrifugal
-// stress, about rho w^2 R^2 with R the bounding radius, over the lattice's modulus
-// E = (kn + kn_bar A) / d (simple cubic, along an axis) bounds the bond strain (twice for the
-// sudden start). Table 3's strengths (1e5 Pa) are not approached and nothing breaks.
+// (c) Free flight with spin: a rigid body is not strained by gravity, and a spin only by its
+// small centrifugal load (rho w^2 R^2 / E ~ 1e-9 here) and the start's transient. No bond breaks
+// with Table 3's strengths, the strains are tiny beside the strain at which Table 3's sigma_bar
+// parts a bond in tension (sigma_bar / (kn_bar (r_i + r_j)) = 3.3e-5), and they do not grow with
+// time: the maxima over 0.01 s and 0.03 s agree (the incremental cement normal force drifted,
+// bond/parallel_bond.hpp: 1 % of sigma_bar per 0.01 s at this spin).
 TEST(RockfallBonded, FreeFlightKeepsItsShape) {
-  RockfallSpec s = lattice_drop(RockfallBlockKind::Bonded, 1);
-  s.spin = {3, -5, 8}; // rad/s
-  s.drop_height = 5;   // no contact within the run
-  s.duration = 0.03;
-  const auto o = run_rockfall(s);
-  const auto& bb = o.summary["block"]["bonded"];
-  const auto& ff = bb["free_flight"];
-  const double r = 0.005, d = 2 * r, w = norm(s.spin), R = std::sqrt(3.0) * 2.5 * d;
-  const double E = (6.0e8 + 3.0e11 * M_PI * r * r) / d;
-  const double rho = 2390, bound = 2 * rho * w * w * R * R / E;
-  const double et = ff["max_strain_tension"].get<double>();
-  const double ec = ff["max_strain_compression"].get<double>();
-  std::printf("free flight, spin %.1f rad/s: max bond strain %.2e tension, %.2e compression "
-              "(bound %.2e); sigma / sigma_bar %.2e, tau / tau_bar %.2e\n",
-              w, et, ec, bound, ff["max_sigma_over_strength"].get<double>(),
-              ff["max_tau_over_strength"].get<double>());
-  EXPECT_EQ(bb["bonds_broken"].get<int>(), 0);
-  EXPECT_EQ(bb["components"].get<int>(), 1);
-  EXPECT_LT(et, bound);
-  EXPECT_LT(ec, bound);
-  EXPECT_LT(ff["max_sigma_over_strength"].get<double>(), 1.0);
-  EXPECT_LT(ff["max_tau_over_strength"].get<double>(), 1.0);
-  EXPECT_EQ(o.summary["results"]["rockfall"]["impacts"].size(), 0u);
+  nlohmann::json ff[2];
+  for (int k = 0; k < 2; ++k) {
+    RockfallSpec s = lattice_drop(RockfallBlockKind::Bonded, 1);
+    s.spin = {3, -5, 8}; // rad/s
+    s.drop_height = 5;   // no contact within the run
+    s.duration = k == 0 ? 0.01 : 0.03;
+    const auto o = run_rockfall(s);
+    const auto& bb = o.summary["block"]["bonded"];
+    ff[k] = bb["free_flight"];
+    EXPECT_EQ(bb["bonds_broken"].get<int>(), 0);
+    EXPECT_EQ(bb["components"].get<int>(), 1);
+    EXPECT_EQ(o.summary["results"]["rockfall"]["impacts"].size(), 0u);
+    std::printf("free flight %.2f s, spin %.1f rad/s: max bond strain %.2e tension, %.2e "
+                "compression; sigma / sigma_bar %.2e, tau / tau_bar %.2e\n",
+                s.duration, norm(s.spin), ff[k]["max_strain_tension"].get<double>(),
+                ff[k]["max_strain_compression"].get<double>(),
+                ff[k]["max_sigma_over_strength"].get<double>(),
+                ff[k]["max_tau_over_strength"].get<double>());
+  }
+  const double breaking = 1.0e5 / (3.0e11 * 0.01);
+  for (const char* q : {"max_strain_tension", "max_strain_compression"}) {
+    EXPECT_LT(ff[1][q].get<double>(), 1e-3 * breaking) << q;
+    EXPECT_NEAR(ff[1][q].get<double>(), ff[0][q].get<double>(), 0.01 * ff[0][q].get<double>())
+        << q << " grows in free flight";
+  }
+  for (const char* q : {"max_sigma_over_strength", "max_tau_over_strength"}) {
+    EXPECT_LT(ff[1][q].get<double>(), 1e-2) << q;
+    EXPECT_NEAR(ff[1][q].get<double>(), ff[0][q].get<double>(), 0.01 * ff[0][q].get<double>())
+        << q << " grows in free flight";
+  }
 }
 
 // (d) One impact at 1 m/s on the smooth bed, edge first: the ledger closes (Eq. 4, 0.1 % of
@@ -181,8 +191,9 @@ TEST(RockfallBonded, FreeFlightKeepsItsShape) {
 // spheres, mass, inertia and dashpot convention. The two differ by what the impact dissipates:
 // by the ledger, R_n^2 + R_t^2 = 1 - D / E_1 + E_s3 / E_1 (Eqs. 10-11 on a horizontal bed, D the
 // dissipation up to separation, E_s3 the block's internal strain energy at the rebound limit),
-// and the compliant block slides less on the bed than the rigid one (measured: friction 0.33 vs
-// 0.43 of E_1, dashpots 0.02 vs 0.06; R_n^E 0.42 vs 0.30; docs/ROCKFALL.md).
+// and the compliant block slides less on the bed than the rigid one (measured: dissipated up to
+// separation 0.37 vs 0.49 of E_1, of which bed friction 0.32 vs 0.43; R_n^E 0.43 vs 0.30;
+// docs/ROCKFALL.md). Both blocks carry Table 3's damping (bed and, bonded, bonded pairs).
 TEST(RockfallBonded, ImpactLedgerClosesAndComparesWithTheClump) {
   double rn[2] = {0, 0}, loss[2] = {0, 0};
   for (int model = 0; model < 2; ++model) {
@@ -201,9 +212,7 @@ TEST(RockfallBonded, ImpactLedgerClosesAndComparesWithTheClump) {
     const double rt = im["Rt_E"].get<double>();
     const auto& en = o.summary["energy"];
     const double e1 = im["first_contact"]["Ek"].get<double>();
-    loss[model] = (en["dissipated_viscous"].get<double>() +
-                   en["dissipated_friction"].get<double>() + en["dissipated_bond"].get<double>()) /
-                  e1;
+    loss[model] = im["separation"]["Ef"].get<double>() / e1; // D up to separation
     const double es3 = im["rebound_limit"]["Es"].get<double>() / e1;
     std::printf("%s: Rn_E %.4f Rt_E %.4f e_n %.4f, contact %.3g ms, ledger max %.2e W0, %llu "
                 "steps; of E_1: viscous %.4f, friction %.4f, E_s3 %.4f\n",
