@@ -176,8 +176,7 @@ nlohmann::json watch_json(const BondWatch& w) {
 // the switch costs nothing. Writes history.csv and snapshots when out.dir is set.
 std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
                  const RockfallBlock& b, const RockfallSpec& spec, const Vec3& n,
-                 const RockfallOutput& out, RunOutcome& o, BondWatch watch[2],
-                 double rigid_strain) {
+                 const RockfallOutput& out, RunOutcome& o, BondWatch watch[2]) {
   bool touched = false;
   namespace fs = std::filesystem;
   const double dt_fine = sim.dt();
@@ -233,11 +232,11 @@ std::string loop(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
       }
       const double margin = 4 * norm(v) * dt_coarse + 0.5 * norm(g) * dt_coarse * dt_coarse * 16;
       // Terrain: the distance to the nearest triangle (searched only within reach + margin).
-      // A bonded block is a rigid body only while it does not vibrate: after an impact its
-      // internal modes need the fine step (at the coarse one, 0.9 of the critical step estimated
-      // from kn alone, the A06 block's ledger gained 2 % of W_0 in 0.1 s of flight), until bond
-      // damping has taken its strain energy down to rigid_strain.
-      const bool rigid = b.kind != RockfallBlockKind::Bonded || sim.ledger().strain <= rigid_strain;
+      // A bonded block always takes the fine step: its internal modes are not resolved by the
+      // coarse one (0.9 of the critical step estimated from the bond group's kn; with several
+      // welded bonds per sphere and Table 3's pair damping the A06 block blew up in free fall
+      // within 100 coarse steps, undamped its ledger gained 2 % of W_0 in 0.1 s of flight).
+      const bool rigid = b.kind != RockfallBlockKind::Bonded;
       const bool flying = bed_contacts() == 0 && sim.steps() > 0 && rigid &&
                           (terrain ? sim.meshes()[0].distance(x, reach + margin) >= reach + margin
                                    : dot(x, n) - reach > margin);
@@ -487,9 +486,7 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
   RunOutcome o;
   const auto t0 = std::chrono::steady_clock::now();
   BondWatch watch[2]; // before the first bed contact, after it
-  // Strain energy below which a bonded block counts as rigid: 1e-9 of the drop's energy.
-  const double w0 = mass * (0.5 * dot(u.velocity, u.velocity) + spec.gravity * u.fall_distance);
-  o.status = loop(sim, probes, b, spec, u.normal, out, o, watch, 1e-9 * w0);
+  o.status = loop(sim, probes, b, spec, u.normal, out, o, watch);
   o.steps = sim.steps();
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.summary = summary(sim, probes, o);

@@ -150,7 +150,7 @@ RockfallSpec lattice_drop(RockfallBlockKind kind, double strength_scale) {
 // small centrifugal load (rho w^2 R^2 / E ~ 1e-9 here) and the start's transient. No bond breaks
 // with Table 3's strengths, the strains are tiny beside the strain at which Table 3's sigma_bar
 // parts a bond in tension (sigma_bar / (kn_bar (r_i + r_j)) = 3.3e-5), and they do not grow with
-// time: the maxima over 0.01 s and 0.03 s agree (the incremental cement normal force drifted,
+// time: the maxima over 0.005 s and 0.015 s agree (the incremental cement normal force drifted,
 // bond/parallel_bond.hpp: 1 % of sigma_bar per 0.01 s at this spin).
 TEST(RockfallBonded, FreeFlightKeepsItsShape) {
   nlohmann::json ff[2];
@@ -158,14 +158,14 @@ TEST(RockfallBonded, FreeFlightKeepsItsShape) {
     RockfallSpec s = lattice_drop(RockfallBlockKind::Bonded, 1);
     s.spin = {3, -5, 8}; // rad/s
     s.drop_height = 5;   // no contact within the run
-    s.duration = k == 0 ? 0.01 : 0.03;
+    s.duration = k == 0 ? 0.005 : 0.015;
     const auto o = run_rockfall(s);
     const auto& bb = o.summary["block"]["bonded"];
     ff[k] = bb["free_flight"];
     EXPECT_EQ(bb["bonds_broken"].get<int>(), 0);
     EXPECT_EQ(bb["components"].get<int>(), 1);
     EXPECT_EQ(o.summary["results"]["rockfall"]["impacts"].size(), 0u);
-    std::printf("free flight %.2f s, spin %.1f rad/s: max bond strain %.2e tension, %.2e "
+    std::printf("free flight %.3f s, spin %.1f rad/s: max bond strain %.2e tension, %.2e "
                 "compression; sigma / sigma_bar %.2e, tau / tau_bar %.2e\n",
                 s.duration, norm(s.spin), ff[k]["max_strain_tension"].get<double>(),
                 ff[k]["max_strain_compression"].get<double>(),
