@@ -3,6 +3,7 @@ add_library(rocklab_engine STATIC
   core/particles.cpp
   core/material.cpp
   core/simulation.cpp
+  core/deactivation.cpp
   boundary/wall.cpp
   boundary/mesh_wall.cpp
   body/clumps.cpp

@@ -272,6 +272,23 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     top.fail_here("the scenario needs a [simulation] table with at least 'duration'");
   }
 
+  // Skip what the scene doesn't need: resting islands sleep, bodies leaving the domain are taken
+  // out (engine/core/deactivation.cpp, docs/OUTPUTS.md "Deactivation").
+  if (const toml::table* t = top.table("deactivation")) {
+    Reader r(*t, "[deactivation]", file);
+    opt.sleep_speed = r.non_negative("sleep_speed", 0);
+    opt.sleep_time = r.positive("sleep_time", opt.sleep_time);
+    const bool lo = t->contains("domain_min"), hi = t->contains("domain_max");
+    opt.domain_min = r.vec3("domain_min", {});
+    opt.domain_max = r.vec3("domain_max", {});
+    if (lo != hi) r.fail_here("[deactivation] needs both domain_min and domain_max, or neither");
+    if (lo && !opt.has_domain())
+      r.fail(*t->get("domain_max"),
+             "'domain_max' must exceed 'domain_min' in every component (x, y" +
+                 std::string(opt.dim == 2 ? ")" : ", z)"));
+    r.finish();
+  }
+
   if (const toml::table* t = top.table("output")) {
     Reader r(*t, "[output]", file);
     s.run.history_interval = r.number("history_interval", 0);
@@ -280,7 +297,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     s.frames = r.choice("frames", "", {"", "displacement", "cracks", "forces", "pressure"});
     r.finish();
     if (!s.frames.empty() && !(s.run.snapshot_interval > 0))
-      r.fail_here("[output] frames needs a snapshot_interval (frames are drawn from the snapshots)");
+      r.fail_here(
+          "[output] frames needs a snapshot_interval (frames are drawn from the snapshots)");
     if (s.frames == "forces") s.run.contact_snapshots = true;
   }
 
@@ -435,7 +453,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     s.probes.push_back(p);
   });
 
-  top.finish({"simulation", "output", "material", "particle", "generator", "wall", "probe"});
+  top.finish({"simulation", "deactivation", "output", "material", "particle", "generator", "wall",
+              "probe"});
   return s;
 }
 

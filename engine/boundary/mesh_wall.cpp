@@ -248,13 +248,16 @@ void mesh_candidates(const MeshWall& m, const Particles& P, double skin, MeshCon
     next.tri.insert(next.tri.end(), near[k].begin(), near[k].end());
     next.tri_first.push_back(std::uint32_t(next.tri.size()));
     next.count.push_back(had ? mc.count[o] : 0);
+    // Forces too: a sleeping particle's contacts are not re-evaluated but still load the mesh.
+    next.force.push_back(had ? mc.force[o] : Vec3{});
+    next.torque.push_back(had ? mc.torque[o] : Vec3{});
+    next.strain.push_back(had ? mc.strain[o] : 0.0);
+    next.fn.push_back(had ? mc.fn[o] : 0.0);
     for (int s = 0; s < kMeshSlots; ++s) {
       next.normal.push_back(had ? mc.normal[o * kMeshSlots + s] : Vec3{});
       next.history.push_back(had ? mc.history[o * kMeshSlots + s] : ContactHistory{});
     }
   }
-  next.force.assign(next.particle.size(), Vec3{});
-  next.torque.assign(next.particle.size(), Vec3{});
   mc = std::move(next);
 }
 
@@ -277,7 +280,7 @@ bool holds(const std::array<std::uint32_t, 3>& t, std::uint32_t v) {
 MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
                                   const std::vector<Vec3>& acc_prev,
                                   const std::vector<Vec3>& alpha_prev, double dt, MeshContacts& mc,
-                                  const double* dashpot_mass) {
+                                  const double* dashpot_mass, const std::uint8_t* skip) {
   const std::size_t nc = mc.particle.size();
   const std::size_t nb = (nc + kMeshBlock - 1) / kMeshBlock;
   constexpr int kF = 10; // strain, viscous, friction, fx, fy, fz, fn, contacts, overflow, -
@@ -296,6 +299,14 @@ MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
     const std::size_t end = std::min(nc, (b + 1) * kMeshBlock);
     for (std::size_t c = b * kMeshBlock; c < end; ++c) {
       const std::uint32_t i = mc.particle[c];
+      if (skip && skip[i]) {
+        // Asleep: its contacts keep their last forces, which still load the mesh; nothing is
+        // evaluated and its strain is frozen with its island (Simulation, deactivation.cpp).
+        out[3] -= mc.force[c].x, out[4] -= mc.force[c].y, out[5] -= mc.force[c].z;
+        out[6] += mc.fn[c];
+        out[7] += mc.count[c];
+        continue;
+      }
       const Vec3 x = P.pos[i];
       const double r = P.radius[i];
       // 1. touching triangles and the feature of their closest point.
@@ -405,6 +416,7 @@ MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
       }
       // 5. the contact law, as for the plane walls (wall_stage).
       Vec3 F{}, T{};
+      double e_strain = 0, fn_sum = 0;
       for (std::size_t k = 0; k < nk; ++k) {
         const Hit& h = hits[order[k]];
         ContactHistory hist = match[k] >= 0 ? old_h[match[k]] : ContactHistory{};
@@ -428,13 +440,17 @@ MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
         T += cross(kin.n * (-lp), res.force);
         mc.normal[base + k] = h.n;
         mc.history[base + k] = hist;
-        out[0] += res.e_strain;
+        e_strain += res.e_strain;
         out[1] += res.de_visc;
         out[2] += res.de_fric;
         out[3] -= res.force.x, out[4] -= res.force.y, out[5] -= res.force.z;
         out[6] += dot(res.force, kin.n);
+        fn_sum += dot(res.force, kin.n);
         out[7] += 1;
       }
+      out[0] += e_strain;
+      mc.strain[c] = e_strain;
+      mc.fn[c] = fn_sum;
       mc.count[c] = std::uint8_t(nk);
       mc.force[c] = F;
       mc.torque[c] = T;

@@ -95,7 +95,8 @@ struct MeshContacts {
   std::vector<Vec3> normal;                  // kMeshSlots per candidate
   std::vector<ContactHistory> history;       // kMeshSlots per candidate
   std::vector<Vec3> force, torque;           // resultant on the particle
-  std::uint64_t overflow = 0;                // contacts dropped beyond kMeshSlots (cumulative)
+  std::vector<double> strain, fn; // strain energy (J) and elastic normal force (N) of particle[c]
+  std::uint64_t overflow = 0;     // contacts dropped beyond kMeshSlots (cumulative)
 };
 
 // Rebuilds the candidate lists (triangles within radius + skin of each particle), carrying the
@@ -113,10 +114,11 @@ struct MeshStageSums {
 // fixed order). acc_prev/alpha_prev: the last step's accelerations (dashpot velocity estimate).
 // Fixed blocks of candidates, summed in block order: identical for any thread count.
 // dashpot_mass: the mass each particle's dashpots see (P.mass, or the clump members' own shares).
+// skip (may be null): particles whose contacts are not evaluated (asleep: their state is kept).
 MeshStageSums mesh_contact_forces(const MeshWall& m, const Particles& P,
                                   const std::vector<Vec3>& acc_prev,
                                   const std::vector<Vec3>& alpha_prev, double dt, MeshContacts& mc,
-                                  const double* dashpot_mass);
+                                  const double* dashpot_mass, const std::uint8_t* skip = nullptr);
 
 // ParaView PolyData (ASCII .vtp) of the mesh, for the run directory.
 void write_mesh_vtp(const MeshWall& m, const std::string& path);

@@ -28,6 +28,21 @@ struct SceneOptions {
   // convention of a block of bonded balls that each carry their own mass, as ch. IV Table 3's
   // damping ratios were calibrated with (docs/ROCKFALL.md).
   bool dashpot_member_mass = false;
+  // Deactivation: skip what the scene doesn't need (engine/core/deactivation.cpp).
+  // sleep_speed > 0: a body (a free particle or a clump) whose speed |v| and rim speed |w| r stay
+  // below sleep_speed for sleep_time, together with every body it touches or is bonded to (its
+  // island), is put to sleep: velocities zeroed, its contacts, bonds and integration skipped
+  // until an awake body touches it or a wall it touches starts moving.
+  double sleep_speed = 0;   // m/s; 0: bodies never sleep
+  double sleep_time = 0.05; // s
+  // A body whose centre leaves the box [domain_min, domain_max] is taken out of the run: frozen
+  // where it left, its kinetic energy booked as deactivated, reported (Simulation::exits()).
+  // No domain while domain_min == domain_max.
+  Vec3 domain_min{}, domain_max{};
+  bool has_domain() const {
+    return domain_min.x < domain_max.x && domain_min.y < domain_max.y &&
+           (dim == 2 || domain_min.z < domain_max.z);
+  }
   int threads = 0; // OpenMP threads; 0: the runtime's default
 };
 

@@ -3,6 +3,7 @@
 #include "bond/bond_registry.hpp"
 #include "contact/registry.hpp"
 #include "core/error.hpp"
+#include "core/timer.hpp"
 
 #include <omp.h>
 
@@ -22,13 +23,6 @@ constexpr std::size_t kBlock = 1024;
 std::size_t blocks_of(std::size_t n) {
   return (n + kBlock - 1) / kBlock;
 }
-
-struct Timer {
-  double& sink;
-  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  explicit Timer(double& s) : sink(s) {}
-  ~Timer() { sink += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
-};
 
 // Local non-viscous damping (PFC): F_d = -alpha |F| sign(v), per component, against the
 // unbalanced force F.
@@ -168,6 +162,7 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
       throw SceneError("safety_factor must be in (0, 1], got " + fmt_g(opt.safety_factor));
     dt_ = opt.safety_factor * dt_critical_;
   }
+  init_deactivation();
 }
 
 void Simulation::set_time_step(double dt) {
@@ -314,7 +309,7 @@ std::string Simulation::time_step_diagnosis() const {
 }
 
 void Simulation::rebuild() {
-  Timer timer(times_.search);
+  StageTimer timer(times_.search);
   auto& P = scene_.particles;
   const std::size_t n = P.size();
   PairCandidates cand;
@@ -333,6 +328,7 @@ void Simulation::rebuild() {
   next.fn.assign(np, 0.0);
   next.touching.assign(np, 0);
   next.bonded.assign(np, 0);
+  if (deactivation_on()) next.strain.assign(np, 0.0);
   if (scene_.clumps.size() > 0) {
     // Members of one rigid clump overlap by design and never interact.
 #pragma omp parallel for schedule(static) if (np > 8192)
@@ -362,6 +358,15 @@ void Simulation::rebuild() {
         if (o < oe && old.j[o] == next.j[p]) {
           next.history[p] = old.history[o];
           next.touching[p] = old.touching[o];
+          if (any_inert_) {
+            // A sleeping pair is not re-evaluated: its last force still loads awake partners.
+            next.force[p] = old.force[o];
+            next.n_cross_f[p] = old.n_cross_f[o];
+            next.lever[2 * p] = old.lever[2 * o];
+            next.lever[2 * p + 1] = old.lever[2 * o + 1];
+            next.fn[p] = old.fn[o];
+            next.strain[p] = old.strain[o];
+          }
         }
       }
     }
@@ -403,11 +408,12 @@ void Simulation::rebuild() {
       const bool had = o < old_w.particle.size() && old_w.particle[o] == k;
       next_w.history.push_back(had ? old_w.history[o] : ContactHistory{});
       next_w.touching.push_back(had ? old_w.touching[o] : 0);
+      // Forces too: a sleeping particle's contact is not re-evaluated but still loads the wall.
+      next_w.force.push_back(had ? old_w.force[o] : Vec3{});
+      next_w.torque.push_back(had ? old_w.torque[o] : Vec3{});
+      next_w.fn.push_back(had ? old_w.fn[o] : 0.0);
+      next_w.strain.push_back(had ? old_w.strain[o] : 0.0);
     }
-    const std::size_t nc = next_w.particle.size();
-    next_w.force.assign(nc, Vec3{});
-    next_w.torque.assign(nc, Vec3{});
-    next_w.fn.assign(nc, 0.0);
     wall_contacts_[w] = std::move(next_w);
     wall_shift_[w] = 0;
   }
@@ -419,25 +425,35 @@ void Simulation::rebuild() {
   max_disp2_ = 0;
   need_rebuild_ = false;
   ++rebuilds_;
+  if (any_inert_) refresh_active_sets(); // the pair list changed
   if (step_ > 0) compute_critical_dt(false);
 }
 
 void Simulation::contact_stage() {
-  Timer timer(times_.contacts);
+  StageTimer timer(times_.contacts);
   auto& P = scene_.particles;
   auto& C = contacts_;
   const std::size_t np = C.size();
   const double dt = dt_;
   const double max_ratio = scene_.options.max_overlap_ratio;
   const double* dm = dashpot_mass();
-  const std::size_t nb = blocks_of(np);
+  // With sleeping bodies only the pairs with an awake end are visited (active_pairs_).
+  // (A flag, not the pointer: an empty list's data() may be null.)
+  const bool use_act = any_inert_;
+  const std::uint32_t* act = active_pairs_.data();
+  const std::size_t na = use_act ? active_pairs_.size() : np;
+  double* strain_out = C.strain.empty() ? nullptr : C.strain.data();
+  const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
+  const std::size_t nb = blocks_of(na);
   block_buf_.assign(4 * nb, 0.0); // strain, viscous, friction, first bad pair (+1)
+  if (inert) block_wakes_.resize(std::max(block_wakes_.size(), nb));
 
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
     double e_s = 0, e_v = 0, e_f = 0, bad = 0;
-    const std::size_t end = std::min(np, (b + 1) * kBlock);
-    for (std::size_t p = b * kBlock; p < end; ++p) {
+    const std::size_t end = std::min(na, (b + 1) * kBlock);
+    for (std::size_t a = b * kBlock; a < end; ++a) {
+      const std::size_t p = use_act ? act[a] : a;
       if (C.bonded[p]) continue; // the bond model owns this pair
       const std::uint32_t i = C.i[p], j = C.j[p];
       const Vec3 d = P.pos[j] - P.pos[i];
@@ -456,6 +472,7 @@ void Simulation::contact_stage() {
           C.touching[p] = 0;
           C.force[p] = C.n_cross_f[p] = Vec3{};
           C.fn[p] = 0;
+          if (strain_out) strain_out[p] = 0;
         }
         continue;
       }
@@ -486,6 +503,15 @@ void Simulation::contact_stage() {
       e_s += r.e_strain;
       e_v += r.de_visc;
       e_f += r.de_fric;
+      if (strain_out) strain_out[p] = r.e_strain;
+      // An awake body touched a sleeping one: its island wakes at the start of the next step
+      // (this step it holds still, as a fixed body would). A fixed particle at rest wakes none.
+      if (inert && (inert[i] == kAsleep || inert[j] == kAsleep)) {
+        const std::uint32_t s = inert[i] == kAsleep ? i : j, o = s == i ? j : i;
+        if (inert[o] == kActive &&
+            (!(P.flags[o] & kFixedTranslation) || norm2(P.vel[o]) > 0 || norm2(P.omega[o]) > 0))
+          block_wakes_[b].push_back(s);
+      }
     }
     block_buf_[4 * b] = e_s;
     block_buf_[4 * b + 1] = e_v;
@@ -494,6 +520,10 @@ void Simulation::contact_stage() {
   }
   strain_now_ = 0;
   for (std::size_t b = 0; b < nb; ++b) {
+    if (inert) {
+      wake_requests_.insert(wake_requests_.end(), block_wakes_[b].begin(), block_wakes_[b].end());
+      block_wakes_[b].clear();
+    }
     strain_now_ += block_buf_[4 * b];
     acc_.dissipated_viscous += block_buf_[4 * b + 1];
     acc_.dissipated_friction += block_buf_[4 * b + 2];
@@ -511,10 +541,18 @@ void Simulation::contact_stage() {
     }
   }
 
+  // Sleeping islands an awake body touched wake now, before the gather: their particles then sum
+  // their kept pair forces with the new ones and move this step (deactivation.cpp).
+  if (inert && !wake_requests_.empty()) {
+    strain_now_ += apply_wakes(); // their pairs were not evaluated this step
+    inert = any_inert_ ? inert_.data() : nullptr;
+  }
+
   // Gather: each particle sums its own pairs in a fixed order (no atomics, deterministic).
   const std::size_t n = P.size();
 #pragma omp parallel for schedule(static) if (n > 2048)
   for (std::size_t a = 0; a < n; ++a) {
+    if (inert && inert[a]) continue; // asleep: keeps its last resultant, moves not
     Vec3 f{}, t{};
     for (std::uint32_t s = adj_first_[a]; s < adj_first_[a + 1]; ++s) {
       const std::uint32_t e = adj_[s], p = e >> 1, side = e & 1;
@@ -528,7 +566,7 @@ void Simulation::contact_stage() {
 }
 
 void Simulation::wall_stage() {
-  Timer timer(times_.walls);
+  StageTimer timer(times_.walls);
   auto& P = scene_.particles;
   const double dt = dt_;
   const double* dm = dashpot_mass();
@@ -540,12 +578,25 @@ void Simulation::wall_stage() {
     // strain, viscous, friction, work, fx, fy, fz, fn, contacts
     constexpr int kF = 9;
     std::vector<double> buf(kF * nb, 0.0);
+    // Sleeping particles against a static wall: not evaluated, their last force still loads it.
+    const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
+    const bool skip_inert = inert && wall_static_[w];
+    double* strain_out = W.strain.empty() ? nullptr : W.strain.data();
+    if (inert) block_wakes_.resize(std::max(block_wakes_.size(), nb));
 #pragma omp parallel for schedule(static) if (nb > 1)
     for (std::size_t b = 0; b < nb; ++b) {
       double* out = &buf[kF * b];
       const std::size_t end = std::min(nc, (b + 1) * kBlock);
       for (std::size_t c = b * kBlock; c < end; ++c) {
         const std::uint32_t i = W.particle[c];
+        if (skip_inert && inert[i]) {
+          if (W.touching[c]) {
+            out[4] -= W.force[c].x, out[5] -= W.force[c].y, out[6] -= W.force[c].z;
+            out[7] += W.fn[c];
+            out[8] += 1;
+          }
+          continue;
+        }
         ContactHistory& h = W.history[c];
         ContactKinematics k;
         if (!wall_contact(wall, P.pos[i], P.radius[i], k.n, k.overlap)) {
@@ -557,6 +608,7 @@ void Simulation::wall_stage() {
           }
           W.force[c] = W.torque[c] = Vec3{};
           W.fn[c] = 0;
+          if (strain_out) strain_out[c] = 0;
           continue;
         }
         const double lp = P.radius[i] - 0.5 * k.overlap;
@@ -578,6 +630,8 @@ void Simulation::wall_stage() {
         W.force[c] = r.force;
         W.torque[c] = cross(k.n * (-lp), r.force);
         W.fn[c] = r.fn;
+        if (strain_out) strain_out[c] = r.e_strain;
+        if (inert && inert[i] == kAsleep) block_wakes_[b].push_back(i); // a moving wall touches it
         out[0] += r.e_strain;
         out[1] += r.de_visc;
         out[2] += r.de_fric;
@@ -588,9 +642,14 @@ void Simulation::wall_stage() {
       }
     }
     double sum[kF] = {};
-    for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t b = 0; b < nb; ++b) {
       for (int q = 0; q < kF; ++q)
         sum[q] += buf[kF * b + q];
+      if (inert) {
+        wake_requests_.insert(wake_requests_.end(), block_wakes_[b].begin(), block_wakes_[b].end());
+        block_wakes_[b].clear();
+      }
+    }
     strain_now_ += sum[0];
     acc_.dissipated_viscous += sum[1];
     acc_.dissipated_friction += sum[2];
@@ -600,7 +659,7 @@ void Simulation::wall_stage() {
     wall.normal_force = sum[7];
     wall.contacts = int(sum[8]);
     for (std::size_t c = 0; c < nc; ++c) { // serial, fixed order: deterministic
-      if (!W.touching[c]) continue;
+      if (!W.touching[c] || (inert && inert[W.particle[c]])) continue;
       P.force[W.particle[c]] += W.force[c];
       P.torque[W.particle[c]] += W.torque[c];
     }
@@ -610,13 +669,14 @@ void Simulation::wall_stage() {
 // Triangle-mesh walls (boundary/mesh_wall.hpp): the same contact law and ledger terms as the
 // plane walls, forces added to the particles serially in candidate order.
 void Simulation::mesh_stage() {
-  Timer timer(times_.meshes);
+  StageTimer timer(times_.meshes);
   auto& P = scene_.particles;
   for (std::size_t w = 0; w < scene_.meshes.size(); ++w) {
     MeshWall& mesh = scene_.meshes[w];
     MeshContacts& mc = mesh_contacts_[w];
+    const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
     const MeshStageSums s =
-        mesh_contact_forces(mesh, P, acc_prev_, alpha_prev_, dt_, mc, dashpot_mass());
+        mesh_contact_forces(mesh, P, acc_prev_, alpha_prev_, dt_, mc, dashpot_mass(), inert);
     strain_now_ += s.strain;
     acc_.dissipated_viscous += s.viscous;
     acc_.dissipated_friction += s.friction;
@@ -624,7 +684,7 @@ void Simulation::mesh_stage() {
     mesh.normal_force = s.normal_force;
     mesh.contacts = s.contacts;
     for (std::size_t c = 0; c < mc.particle.size(); ++c) {
-      if (!mc.count[c]) continue;
+      if (!mc.count[c] || (inert && inert[mc.particle[c]])) continue;
       P.force[mc.particle[c]] += mc.force[c];
       P.torque[mc.particle[c]] += mc.torque[c];
     }
@@ -632,7 +692,7 @@ void Simulation::mesh_stage() {
 }
 
 void Simulation::integrate_stage() {
-  Timer timer(times_.integrate);
+  StageTimer timer(times_.integrate);
   auto& P = scene_.particles;
   const std::size_t n = P.size();
   const double dt = dt_;
@@ -642,6 +702,9 @@ void Simulation::integrate_stage() {
   const bool two_d = scene_.options.dim == 2;
   const bool first = !started_;
   const std::size_t nb = blocks_of(n);
+  const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
+  const double vs2 = scene_.options.sleep_speed * scene_.options.sleep_speed;
+  double* moved_at = sleep_on_ ? moved_at_.data() : nullptr;
   constexpr int kF = 3; // local-damping dissipation, max disp^2, sum of the new state (NaN probe)
   std::vector<double> buf(kF * nb, 0.0);
 
@@ -659,6 +722,7 @@ void Simulation::integrate_stage() {
       Vec3 t = P.torque[i];
       if (two_d) f.z = 0, t.x = 0, t.y = 0;
       if (P.flags[i] & kClumpMember) continue; // moved by its clump
+      if (inert && inert[i]) continue;         // asleep or out of the domain: holds still
       if (!(P.flags[i] & kFixedTranslation)) {
         const double m = P.mass[i];
         Vec3 v_old = P.vel[i];
@@ -694,6 +758,9 @@ void Simulation::integrate_stage() {
       }
       P.pos[i] += P.vel[i] * dt;
       if (two_d) P.pos[i].z = 0;
+      if (moved_at &&
+          (norm2(P.vel[i]) > vs2 || norm2(P.omega[i]) * P.radius[i] * P.radius[i] > vs2))
+        moved_at[i] = time_;
       out[1] = std::max(out[1], norm2(P.pos[i] - pos_at_build_[i]));
       // NaN and Inf propagate through a sum: one test per block, the culprit searched only then.
       probe += P.pos[i].x + P.pos[i].y + P.pos[i].z + P.omega[i].x + P.omega[i].y + P.omega[i].z;
@@ -715,7 +782,7 @@ void Simulation::integrate_stage() {
                              fmt_g(norm(P.force[i])) + " N");
     }
   }
-  acc_.strain = strain_now_;
+  acc_.strain = strain_now_ + frozen_strain_; // sleeping islands keep theirs
   started_ = true;
   max_disp2_ = disp2;
 }
@@ -761,6 +828,7 @@ bool Simulation::stiffness_changed() {
 }
 
 void Simulation::step() {
+  if (deactivation_on()) apply_wakes(); // touched by a wall last step, or on a wall that moves now
   // A stiffer wall or bond group re-evaluates the critical step at once (through a rebuild), not
   // at the next displacement-driven rebuild: by then an unstable contact may have pumped energy
   // in for thousands of steps (measured: 9,000 steps, energy x 10^4, for a floor made 10^4 x
@@ -789,6 +857,7 @@ void Simulation::step() {
   if (!scene_.walls.empty()) move_walls();
   time_ += dt_;
   ++step_;
+  if (deactivation_on() && step_ % check_every_ == 0) deactivation_check();
 }
 
 // Leapfrog keeps v(t + dt/2) after a step; the state at the last force evaluation t is
@@ -881,7 +950,7 @@ Vec3 Simulation::clump_angular_velocity(std::size_t c) const {
 // leapfrog on the angular momentum L, with the orientation advanced by the angular velocity
 // evaluated at the half-step orientation (second order; bounded energy error for free rotation).
 void Simulation::clump_stage() {
-  Timer timer(times_.clumps);
+  StageTimer timer(times_.clumps);
   auto& P = scene_.particles;
   Clumps& K = scene_.clumps;
   const double dt = dt_, alpha = scene_.options.local_damping;
@@ -889,7 +958,10 @@ void Simulation::clump_stage() {
   const bool first = step_ == 0; // v(0) -> v(-dt/2), as for particles
   auto damp = [alpha](const Vec3& f, const Vec3& v) { return local_damping_force(alpha, f, v); };
   double disp2 = max_disp2_, local = 0;
+  const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
+  const double vs2 = scene_.options.sleep_speed * scene_.options.sleep_speed;
   for (std::size_t c = 0; c < K.size(); ++c) {
+    if (inert && inert[K.members[K.first[c]]]) continue; // asleep or out: holds still
     Vec3 F = g * K.mass[c], T{};
     for (std::uint32_t e = K.first[c]; e < K.first[c + 1]; ++e) {
       const auto m = K.members[e];
@@ -930,6 +1002,11 @@ void Simulation::clump_stage() {
       alpha_prev_[m] = alpha_w;
       disp2 = std::max(disp2, norm2(P.pos[m] - pos_at_build_[m]));
     }
+    if (sleep_on_) {
+      const double reach = body_reach_[P.size() + c];
+      if (norm2(K.vel[c]) > vs2 || norm2(w_half) * reach * reach > vs2)
+        moved_at_[P.size() + c] = time_;
+    }
     if (!finite(K.pos[c]) || !finite(K.ang_mom[c]))
       throw InstabilityError("non-finite state (NaN/Inf) of clump " + std::to_string(c) +
                              " at step " + std::to_string(step_) + ": time step " + fmt_g(dt_) +
@@ -942,6 +1019,7 @@ void Simulation::clump_stage() {
 void Simulation::index_bonds() {
   const BondList& B = scene_.bonds;
   const std::size_t n = scene_.particles.size(), nb = B.size();
+  if (deactivation_on()) bond_strain_.resize(nb, 0.0);
   bond_keys_.resize(nb);
   for (std::size_t b = 0; b < nb; ++b)
     bond_keys_[b] = std::uint64_t(B.i[b]) << 32 | B.j[b];
@@ -1024,21 +1102,28 @@ std::size_t Simulation::bond_contacts(double gap_tolerance, std::uint8_t model, 
 }
 
 void Simulation::bond_stage() {
-  Timer timer(times_.bonds);
+  StageTimer timer(times_.bonds);
   if (!bonds_indexed_) index_bonds();
   auto& P = scene_.particles;
   BondList& B = scene_.bonds;
   const std::size_t nbond = B.size();
   const double dt = dt_;
-  const std::size_t nb = blocks_of(nbond);
+  // With sleeping bodies only the bonds with an awake end are visited (active_bonds_).
+  const bool use_act = any_inert_;
+  const std::uint32_t* act = active_bonds_.data();
+  const std::size_t na = use_act ? active_bonds_.size() : nbond;
+  double* strain_out = bond_strain_.empty() ? nullptr : bond_strain_.data();
+  const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
+  const std::size_t nb = blocks_of(na);
   std::vector<double> buf(5 * nb, 0.0); // strain, viscous, friction, released, first bad bond + 1
   std::vector<std::vector<Crack>> block_cracks(nb);
   const double max_ratio = scene_.options.max_overlap_ratio;
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
     double* out = &buf[5 * b];
-    const std::size_t end = std::min(nbond, (b + 1) * kBlock);
-    for (std::size_t q = b * kBlock; q < end; ++q) {
+    const std::size_t end = std::min(na, (b + 1) * kBlock);
+    for (std::size_t a = b * kBlock; a < end; ++a) {
+      const std::size_t q = use_act ? act[a] : a;
       const std::uint32_t i = B.i[q], j = B.j[q];
       const Vec3 d = P.pos[j] - P.pos[i];
       const double dist = norm(d);
@@ -1073,6 +1158,7 @@ void Simulation::bond_stage() {
       B.torque_j[q] = cross(k.n * (-lj), r.force) + r.moment;
       B.torque_i[q] = cross(k.n * li, -r.force) - r.moment;
       out[0] += r.e_strain;
+      if (strain_out) strain_out[q] = r.e_strain;
       out[1] += r.de_visc;
       out[2] += r.de_fric;
       out[3] += r.e_released;
@@ -1100,6 +1186,7 @@ void Simulation::bond_stage() {
   const std::size_t n = P.size();
 #pragma omp parallel for schedule(static) if (n > 2048)
   for (std::size_t a = 0; a < n; ++a) {
+    if (inert && inert[a]) continue; // asleep: keeps its last resultant
     Vec3 f{}, t{};
     for (std::uint32_t s = bond_adj_first_[a]; s < bond_adj_first_[a + 1]; ++s) {
       const std::uint32_t e = bond_adj_[s], q = e >> 1;

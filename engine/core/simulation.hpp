@@ -26,6 +26,7 @@ struct ContactList {
   std::vector<double> fn;      // elastic normal force, compression positive
   std::vector<std::uint8_t> touching;
   std::vector<std::uint8_t> bonded; // the pair has a bond: the bond model acts, not this list
+  std::vector<double> strain;       // strain energy at the last evaluation (kept with deactivation)
   std::vector<std::uint32_t> first; // pairs of smaller index i: first[i] .. first[i+1]
   std::size_t size() const { return i.size(); }
 };
@@ -36,12 +37,23 @@ struct WallContacts {
   std::vector<ContactHistory> history;
   std::vector<Vec3> force, torque; // on the particle
   std::vector<double> fn;
+  std::vector<double> strain; // strain energy at the last evaluation, J (kept with deactivation)
   std::vector<std::uint8_t> touching;
+};
+
+// A body that left the domain (SceneOptions::domain_min/max): taken out of the run there.
+struct DomainExit {
+  double time;        // s
+  std::int64_t id;    // the particle's id, or the first member's for a clump
+  std::int64_t clump; // clump index, or -1 for a free particle
+  Vec3 position;      // centre where it left, m
+  Vec3 velocity;      // m/s
 };
 
 struct StageTimes { // seconds spent per stage, cumulative
   double search = 0, contacts = 0, bonds = 0, walls = 0, integrate = 0, clumps = 0;
   double meshes = 0; // triangle-mesh walls (contact forces; their candidates count in search)
+  double sleep = 0;  // deactivation: island checks and wakes
 };
 
 class Simulation {
@@ -102,6 +114,24 @@ public:
   const std::vector<Crack>& cracks() const { return cracks_; }
   double skin() const { return skin_; }
 
+  // Deactivation (SceneOptions::sleep_speed, domain; engine/core/deactivation.cpp).
+  // Particles asleep now (clump members included), taken out by the domain, and the counts of
+  // islands put to sleep and woken so far.
+  std::size_t asleep_particles() const { return asleep_count_; }
+  std::size_t exited_particles() const { return exited_count_; }
+  std::uint64_t sleep_events() const { return sleep_events_; }
+  std::uint64_t wake_events() const { return wake_events_; }
+  bool asleep(std::size_t i) const { return any_inert_ && inert_[i] == kAsleep; }
+  bool exited(std::size_t i) const { return any_inert_ && inert_[i] == kExited; }
+  const std::vector<DomainExit>& exits() const { return exits_; }
+  // Contact pairs and bonds the stages visit each step now (all of them while nothing sleeps).
+  std::size_t visited_pairs() const { return any_inert_ ? active_pairs_.size() : contacts_.size(); }
+  std::size_t visited_bonds() const {
+    return any_inert_ ? active_bonds_.size() : scene_.bonds.size();
+  }
+  // Wakes every sleeping body (after changing velocities, gravity or walls from outside).
+  void wake_all();
+
   // Sets the reference state for displacement fields to the current positions.
   void set_reference();
   // Changes the time step (e.g. after a lab phase); refused above the critical step.
@@ -122,6 +152,16 @@ private:
   void compute_critical_dt(bool initial);
   std::string time_step_diagnosis() const; // why dt > the current critical step
   bool stiffness_changed(); // wall or bond-group stiffness changed since the last call
+  // Deactivation (deactivation.cpp).
+  enum : std::uint8_t { kActive = 0, kAsleep = 1, kExited = 2 };
+  void init_deactivation();
+  void deactivation_check(); // every check_every_ steps: islands to sleep, bodies out
+  // Wakes the islands of the particles in wake_requests_; returns the strain energy of their
+  // particle pairs (not re-evaluated in a step they wake in the middle of).
+  double apply_wakes();
+  void refresh_active_sets(); // active pairs/bonds and the frozen strain, after a change
+  void sleep_island(const std::vector<std::uint32_t>& members, std::uint8_t state);
+  bool deactivation_on() const { return sleep_on_ || scene_.options.has_domain(); }
   ContactParams params(std::int32_t mi, std::int32_t mj) const {
     return pair_params_[std::size_t(mi) * scene_.materials.size() + std::size_t(mj)];
   }
@@ -158,6 +198,30 @@ private:
   bool need_rebuild_ = true;
   bool started_ = false;
   double max_disp2_ = 0;
+
+  // Deactivation state. inert_ per particle (kActive...); moved_at_ per body (particles, then
+  // clumps): the last time it was faster than sleep_speed. Sleeping islands keep their members
+  // and the strain energy frozen in their contacts and bonds (still part of the ledger).
+  std::vector<std::uint8_t> inert_;
+  std::vector<double> moved_at_;
+  std::vector<double> body_reach_; // per body: the rim radius for |w| r (clump: bounding radius)
+  std::vector<std::vector<std::uint32_t>> islands_; // sleeping islands: their particles
+  std::vector<double> island_strain_;               // per sleeping island, J
+  std::vector<double> island_pair_strain_;          // the part in particle pairs, J
+  std::vector<std::uint8_t> island_exited_;         // per island: left the domain (never wakes)
+  std::vector<std::int32_t> island_of_;             // per particle: its sleeping island, or -1
+  std::vector<std::uint32_t> wake_requests_;        // particles touched while asleep
+  std::vector<std::vector<std::uint32_t>> block_wakes_;
+  std::vector<std::uint32_t> active_pairs_, active_bonds_; // used while any_inert_
+  std::vector<double> bond_strain_;                        // last evaluated strain energy, J
+  std::vector<std::uint8_t> wall_static_; // per wall: not moving (its sleeping contacts skipped)
+  bool any_inert_ = false;
+  double frozen_strain_ = 0;
+  bool sleep_on_ = false;
+  std::uint64_t check_every_ = 0;
+  std::size_t asleep_count_ = 0, exited_count_ = 0;
+  std::uint64_t sleep_events_ = 0, wake_events_ = 0;
+  std::vector<DomainExit> exits_;
 
   // Ledger accumulators and per-step quantities.
   Ledger acc_;

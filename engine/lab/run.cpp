@@ -157,16 +157,28 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
                   {"tensile_cracks", tensile},
                   {"shear_cracks", sim.cracks().size() - tensile}};
   }
+  if (sim.scene().options.sleep_speed > 0 || sim.scene().options.has_domain()) {
+    nlohmann::json ex = nlohmann::json::array();
+    for (const auto& e : sim.exits())
+      ex.push_back({{"time", e.time},
+                    {"id", e.id},
+                    {"clump", e.clump},
+                    {"position", {e.position.x, e.position.y, e.position.z}},
+                    {"velocity", {e.velocity.x, e.velocity.y, e.velocity.z}}});
+    s["deactivation"] = {{"asleep_particles", sim.asleep_particles()},
+                         {"exited_particles", sim.exited_particles()},
+                         {"islands_put_to_sleep", sim.sleep_events()},
+                         {"islands_woken", sim.wake_events()},
+                         {"exits", ex}};
+  }
   s["threads"] = omp_get_max_threads();
   s["wall_seconds"] = o.wall_seconds;
   s["particle_steps_per_second"] =
       o.wall_seconds > 0 ? double(sim.particles().size()) * double(o.steps) / o.wall_seconds : 0;
   const auto& T = sim.stage_times();
-  s["stage_seconds"] = {{"search", T.search},
-                        {"contacts", T.contacts},
-                        {"bonds", T.bonds},
-                        {"walls", T.walls},
-                        {"integrate", T.integrate}};
+  s["stage_seconds"] = {{"search", T.search}, {"contacts", T.contacts},   {"bonds", T.bonds},
+                        {"walls", T.walls},   {"integrate", T.integrate}, {"clumps", T.clumps},
+                        {"meshes", T.meshes}, {"deactivation", T.sleep}};
   s["outputs"] = {{"snapshots", o.snapshots}, {"history_rows", o.history_rows}};
   const Ledger L = sim.ledger();
   s["energy"] = {{"time", sim.ledger_time()},
@@ -179,6 +191,7 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
                  {"dissipated_local", L.dissipated_local},
                  {"dissipated_bond", L.dissipated_bond},
                  {"wall_work", L.wall_work},
+                 {"deactivated", L.deactivated},
                  {"total", L.total()}};
   nlohmann::json r = nlohmann::json::object();
   for (const auto& p : probes)

@@ -25,6 +25,7 @@ HistoryWriter::HistoryWriter(const std::string& path, const Simulation& sim,
               "dissipated_local",
               "dissipated_bond",
               "wall_work",
+              "deactivated",
               "ledger_total",
               "contacts"};
   if (!sim.bonds().i.empty())
@@ -60,6 +61,7 @@ void HistoryWriter::write(const Simulation& sim) {
           L.dissipated_local,
           L.dissipated_bond,
           L.wall_work,
+          L.deactivated,
           L.total(),
           double(sim.touching_contacts())};
   if (!sim.bonds().i.empty()) {

@@ -14,10 +14,15 @@ struct Ledger {
   double dissipated_local = 0;    // local non-viscous and background damping, cumulative
   double dissipated_bond = 0;     // strain energy released by bond breakage, cumulative
   double wall_work = 0;           // work done on the particles by moving walls, cumulative
+  // Energy taken out by deactivation (SceneOptions::sleep_speed, domain): the residual kinetic
+  // energy of bodies put to sleep (their velocities are zeroed) and the kinetic energy of bodies
+  // that left the domain, cumulative. Counted with the dissipation so that Eq. 4 still closes.
+  double deactivated = 0;
 
   double kinetic() const { return kinetic_translation + kinetic_rotation; }
   double dissipated() const {
-    return dissipated_viscous + dissipated_friction + dissipated_local + dissipated_bond;
+    return dissipated_viscous + dissipated_friction + dissipated_local + dissipated_bond +
+           deactivated;
   }
   // Left side of Eq. 4 minus the work put in: constant for an exact integration.
   double total() const { return kinetic() + strain + potential + dissipated() - wall_work; }

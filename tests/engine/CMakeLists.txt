@@ -6,6 +6,7 @@ add_executable(test_engine
   test_clumps.cpp
   test_neighbour_list.cpp
   test_simulation.cpp
+  test_deactivation.cpp
   test_scenario.cpp
   test_verify_samples.cpp
 )

@@ -94,3 +94,24 @@ TEST(Scenario, BadChoiceListsTheOptions) {
   std::string t = std::string(kGood) + "[[wall]]\ntype = \"sphere\"\nkn = 1e6\n";
   expect_error(t, "case.toml", "must be one of: plane, rectangle, cylinder, box");
 }
+
+TEST(Scenario, DeactivationTableIsReadAndChecked) {
+  const std::string good = std::string(kGood) +
+                           "[deactivation]\nsleep_speed = 0.002\nsleep_time = 0.1\n"
+                           "domain_min = [-1, -1, -1]\ndomain_max = [1, 1, 2]\n";
+  Scenario s = parse_scenario(good, "good.toml");
+  EXPECT_EQ(s.scene.options.sleep_speed, 0.002);
+  EXPECT_EQ(s.scene.options.sleep_time, 0.1);
+  EXPECT_TRUE(s.scene.options.has_domain());
+  EXPECT_EQ(s.scene.options.domain_max.z, 2.0);
+  // An inverted box names the line of domain_max; half a box is refused; unknown keys listed.
+  expect_error(std::string(kGood) +
+                   "[deactivation]\ndomain_min = [0, 0, 0]\ndomain_max = [1, -1, 1]\n",
+               "case.toml:14", "'domain_max' must exceed 'domain_min'");
+  expect_error(std::string(kGood) + "[deactivation]\ndomain_min = [0, 0, 0]\n", "case.toml",
+               "needs both domain_min and domain_max");
+  expect_error(std::string(kGood) + "[deactivation]\nsleep_sped = 1\n", "case.toml:13",
+               "unknown key 'sleep_sped'");
+  expect_error(std::string(kGood) + "[deactivation]\nsleep_speed = -1\n", "case.toml:13",
+               "sleep_speed");
+}
