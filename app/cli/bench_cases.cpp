@@ -130,6 +130,22 @@ BenchCase bonded(std::size_t n, bool quick) {
   return b;
 }
 
+BenchCase granular_asleep(std::size_t n, bool quick) {
+  // granular-dense-N brought to rest (PFC local damping 0.7: quiet within ~500 steps) with
+  // deactivation on: after the warm-up every island is asleep and a step costs only the checks.
+  // Compare with granular-dense-N: what skipping a resting body saves (engine/core/deactivation).
+  BenchCase b = granular_dense(n, quick);
+  b.name = "granular-asleep-" + std::to_string(n / 1000) + "k";
+  b.description = std::to_string(b.scene.particles.size()) +
+                  " spheres, the granular-dense pack at rest (local damping 0.7), sleeping on";
+  b.scene.options.local_damping = 0.7;
+  b.scene.options.sleep_speed = 1e-4; // m/s: 0.1 grain diameter per s
+  b.scene.options.sleep_time = 3e-5;  // s: about 260 steps
+  b.warmup_steps = 1500;              // settles (max |v| < 1e-8 m/s by step 1,500) and sleeps
+  b.steps = quick ? 300 : 2000;
+  return b;
+}
+
 namespace {
 constexpr std::size_t kSizes[] = {5000, 20000, 80000, 320000};
 }
@@ -139,16 +155,19 @@ std::vector<std::string> bench_case_names() {
   for (const char* kind : {"granular-dense-", "bonded-"})
     for (std::size_t n : kSizes)
       names.push_back(kind + std::to_string(n / 1000) + "k");
+  names.push_back("granular-asleep-20k");
   return names;
 }
 
 std::vector<std::string> default_bench_cases(bool quick) {
   if (quick) // under two minutes on the 2-core VM, 1 and 2 threads
-    return {"granular-dense-5k", "granular-dense-20k", "granular-dense-80k", "bonded-20k"};
+    return {"granular-dense-5k", "granular-dense-20k", "granular-dense-80k", "bonded-20k",
+            "granular-asleep-20k"};
   return bench_case_names(); // every size, granular and bonded (320k: minutes)
 }
 
 BenchCase make_bench_case(const std::string& name, bool quick) {
+  if (name == "granular-asleep-20k") return granular_asleep(20000, quick);
   for (std::size_t n : kSizes) {
     if (name == "granular-dense-" + std::to_string(n / 1000) + "k") return granular_dense(n, quick);
     if (name == "bonded-" + std::to_string(n / 1000) + "k") return bonded(n, quick);

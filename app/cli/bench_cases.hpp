@@ -23,7 +23,11 @@ BenchCase granular_dense(std::size_t n, bool quick);
 // bonds per sphere), compressed by the top wall.
 BenchCase bonded(std::size_t n, bool quick);
 
-// granular-dense-{5,20,80,320}k and bonded-{5,20,80,320}k.
+// granular-asleep-20k: granular-dense-20k with sleeping on; after the warm-up the whole pack is
+// asleep (what a resting body costs).
+BenchCase granular_asleep(std::size_t n, bool quick);
+
+// granular-dense-{5,20,80,320}k, bonded-{5,20,80,320}k and granular-asleep-20k.
 std::vector<std::string> bench_case_names();
 // What `rocklab bench` runs without --case: every case; with --quick, the small ones (5k-80k
 // granular, bonded-20k), short.

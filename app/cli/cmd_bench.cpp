@@ -158,6 +158,7 @@ int bench_command(const BenchArgs& a) {
                           {"bytes_per_particle", bytes_per_particle},
                           {"touching_contacts", sim.touching_contacts()},
                           {"neighbour_rebuilds", sim.rebuilds()},
+                          {"asleep_particles", sim.asleep_particles()},
                           {"time_step", sim.dt()},
                           {"stage_seconds",
                            {{"search", st.search},
@@ -165,7 +166,8 @@ int bench_command(const BenchArgs& a) {
                             {"bonds", st.bonds},
                             {"walls", st.walls},
                             {"integrate", st.integrate},
-                            {"clumps", st.clumps}}},
+                            {"clumps", st.clumps},
+                            {"deactivation", st.sleep - before.sleep}}},
                           {"state_hash", h},
                           {"identical_to_1_thread", same}};
       if (baseline.contains("results")) {
