@@ -93,6 +93,13 @@ void write_particles_vtu(const std::string& path, const Simulation& sim) {
     for (std::size_t c = 0; c < W.particle.size(); ++c)
       if (W.touching[c]) ++coord[W.particle[c]];
   x << a.array("Int32", "coordination", 1, coord);
+  const SceneOptions& o = sim.scene().options;
+  if (o.sleep_speed > 0 || o.has_domain()) { // deactivation: which particles cost nothing now
+    std::vector<std::uint8_t> state(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      state[i] = sim.asleep(i) ? 1 : sim.exited(i) ? 2 : 0;
+    x << a.array("UInt8", "state", 1, state);
+  }
   x << "</PointData>\n<Points>\n" << a.array("Float64", "Points", 3, flat(P.pos)) << "</Points>\n";
   std::vector<std::int64_t> conn(n), offs(n);
   for (std::size_t i = 0; i < n; ++i)
