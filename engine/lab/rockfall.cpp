@@ -72,6 +72,14 @@ double bounding_radius(const RockfallBlock& b) {
   return r;
 }
 
+// Share of the body's volume the packed spheres fill (thesis §4.3: porosity 0.13 in PFC).
+double bonded_solid_fraction(const RockfallBlock& b) {
+  double vs = 0;
+  for (const auto& m : b.spheres)
+    vs += 4.0 / 3.0 * M_PI * m.radius * m.radius * m.radius;
+  return vs / b.volume;
+}
+
 } // namespace
 
 // The bonded block's bonds (thesis §4.3: parallel bonds between contacting particles). The
@@ -504,7 +512,19 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
     std::size_t broken = 0;
     for (auto in : sim.bonds().intact)
       broken += in == 0;
+    // Where the bonds broke: the crack points' heights above the bed plane (plane bed), to tell
+    // damage at the impact zone from the block falling apart.
+    std::vector<double> h;
+    if (!terrain)
+      for (const Crack& c : sim.cracks())
+        h.push_back(dot(c.point, u.normal));
+    std::sort(h.begin(), h.end());
+    const nlohmann::json heights =
+        h.empty()
+            ? nlohmann::json(nullptr)
+            : nlohmann::json{{"min", h.front()}, {"median", h[h.size() / 2]}, {"max", h.back()}};
     result.summary["block"]["bonded"] = {{"gap_rule_mean_radii", spec.bond_gap},
+                                         {"solid_fraction", bonded_solid_fraction(b)},
                                          {"mean_radius", bond_selection.mean_radius},
                                          {"coordination", bond_selection.coordination},
                                          {"isolated_by_gap_rule", bond_selection.isolated_by_rule},
@@ -512,6 +532,7 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
                                          {"components", bond_selection.components},
                                          {"grains_welded", spec.bond_welded},
                                          {"bonds_broken", broken},
+                                         {"crack_height_above_bed", heights},
                                          {"free_flight", watch_json(watch[0])},
                                          {"after_first_contact", watch_json(watch[1])}};
   }
