@@ -45,6 +45,13 @@ Wall floor_wall() {
   return w;
 }
 
+// The settings of every scene here: a body slower than 2 mm/s for 50 ms sleeps.
+void sleepy(SceneOptions& o, double sleep_speed = 2e-3) {
+  o.safety_factor = 0.3;
+  o.sleep_speed = sleep_speed;
+  o.sleep_time = 0.05;
+}
+
 // A side x side x layers simple-cubic stack of spheres resting on the floor in a box (slightly
 // jittered radii), optionally with a ball released `drop` above its top: a heap that settles.
 Scene heap(int side, int layers, double drop = 0, double sleep_speed = 2e-3) {
@@ -72,9 +79,7 @@ Scene heap(int side, int layers, double drop = 0, double sleep_speed = 2e-3) {
       w.normal[ax] = hi ? -1 : 1;
       s.walls.push_back(w);
     }
-  s.options.safety_factor = 0.3;
-  s.options.sleep_speed = sleep_speed;
-  s.options.sleep_time = 0.05;
+  sleepy(s.options, sleep_speed);
   return s;
 }
 
@@ -243,9 +248,7 @@ TEST(Deactivation, AClumpRestingOnAFloorSleepsAndWakesWhenHit) {
             {0.4 * m * kR * kR, 2 * m * kR * kR, 2 * m * kR * kR}, {0, 0, 1.001 * kR}, Quat{}, 0);
   s.particles.add({0, 0, 0.5}, kR, kRho, 0, 3); // falls onto the clump at t = 0.31 s
   s.walls.push_back(floor_wall());
-  s.options.safety_factor = 0.3;
-  s.options.sleep_speed = 2e-3;
-  s.options.sleep_time = 0.05;
+  sleepy(s.options);
   Simulation sim(std::move(s));
   run_for(sim, 0.25);
   EXPECT_TRUE(sim.asleep(0));
@@ -265,9 +268,7 @@ TEST(Deactivation, ASphereRestingOnATriangleMeshSleepsAndStillLoadsIt) {
   m.contact = floor_wall().contact;
   s.meshes.push_back(m);
   s.particles.add({0.1, 0.2, 1.05 * kR}, kR, kRho, 0, 3);
-  s.options.safety_factor = 0.3;
-  s.options.sleep_speed = 2e-3;
-  s.options.sleep_time = 0.05;
+  sleepy(s.options);
   Simulation sim(std::move(s));
   run_for(sim, 0.5);
   ASSERT_TRUE(sim.asleep(0));
