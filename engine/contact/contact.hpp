@@ -48,6 +48,27 @@ inline Vec3 rotate_shear_into_plane(const Vec3& fs, const Vec3& n, const Vec3& w
   return t2 > 0 ? t * std::sqrt(mag2 / t2) : Vec3{};
 }
 
+// Turns a shear force lying in the contact plane about the normal n by the angle
+// (w_twist . n) dt, keeping its magnitude.
+inline Vec3 twist_in_plane(const Vec3& fs, const Vec3& n, const Vec3& w_twist, double dt) {
+  const double mag2 = norm2(fs);
+  if (mag2 == 0) return fs;
+  const Vec3 t = fs + cross(n * (dot(w_twist, n) * dt), fs);
+  return t * std::sqrt(mag2 / norm2(t));
+}
+
+// Incremental shear spring, first half of one step (ch. IV Eq. 2): the stored force carried into
+// the current contact plane and turned by half the pair's spin about the normal. The caller adds
+// the increment -k_s v_s dt (and applies the Coulomb cap) to this mid-step force, then turns the
+// result by the other half (twist_in_plane with dt / 2). Turning by the whole step before the
+// increment (rotate_shear_into_plane with dt) is a first-order splitting: it errs by
+// 1/2 (R F - F) . v_s dt per step, which does not average out in an undamped pack of sticking
+// contacts (+3.4 % of the largest kinetic energy over 10^6 steps at safety factor 0.3,
+// docs/PERFORMANCE.md); the symmetric split is second order and keeps the ledger flat.
+inline Vec3 shear_spring_mid_step(const Vec3& fs, const Vec3& n, const Vec3& w_twist, double dt) {
+  return rotate_shear_into_plane(fs, n, w_twist, 0.5 * dt);
+}
+
 // Energy dissipated by Coulomb slip over one step: -1/2 (F_old + F_new) . v_s dt (work the
 // elastic shear force on j does on the relative motion) minus the change of its stored energy
 // (|F_new|^2 - |F_old|^2) / (2 k_s). Identically zero for a sticking contact.

@@ -22,8 +22,10 @@ struct LinearContact {
     const Vec3 vs = k.v_rel - k.n * vn;
 
     r.fn = p.kn * k.overlap;
-    // Incremental shear: turn the old force with the contact, add k_s du_s.
-    const Vec3 fs_old = rotate_shear_into_plane(h.shear, k.n, k.w_twist, k.dt);
+    // Incremental shear: carry the old force into the contact plane, turn it by half the spin
+    // about the normal, add k_s du_s, cap, turn by the other half (second-order split,
+    // contact.hpp: shear_spring_mid_step).
+    const Vec3 fs_old = shear_spring_mid_step(h.shear, k.n, k.w_twist, k.dt);
     Vec3 fs = fs_old - vs * (p.ks * k.dt);
     const double fs_max = p.mu * r.fn;
     const double fs2 = norm2(fs);
@@ -37,6 +39,7 @@ struct LinearContact {
       // zero while sticking, and consistent with the leapfrog's kinetic-energy bookkeeping.
       r.de_fric = slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
     }
+    fs = twist_in_plane(fs, k.n, k.w_twist, 0.5 * k.dt);
     h.shear = fs;
 
     // Dashpots: force on j opposes the relative motion. No shear dashpot while sliding.

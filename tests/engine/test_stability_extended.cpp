@@ -10,11 +10,14 @@ using namespace rl::stab;
 
 // Undamped elastic packs (every contact closed, random thermal velocities) over 10^6 steps.
 // Measured (2026-12-12): with normal springs only (mu = 0: the shear force is capped at zero) the
-// leapfrog is symplectic and the ledger swings without drift; with sticking incremental shear
-// springs the ledger total creeps upwards — 1.2% of the largest kinetic energy in the first half
-// million steps, 3.5% after 10^6 at safety factor 0.3, and 3.5 x the kinetic energy at 0.99 (the
-// rate per unit time grows ~30x from 0.3 to 0.99: a consistency error of the incremental shear
-// update, not physics). That drift is stated here, not hidden: docs/PERFORMANCE.md, open item.
+// leapfrog is symplectic and the ledger swings without drift. With sticking incremental shear
+// springs the ledger total used to creep upwards (+3.4 % of the largest kinetic energy after 10^6
+// steps at safety factor 0.3): the stored shear force was turned by the whole step's spin about
+// the normal before the increment, a first-order splitting whose error 1/2 (R F - F) . v_s dt per
+// step does not average out (with the twist switched off the creep vanished; with frictionless
+// walls too: the wall contacts, twisted by half the sphere's spin, carried it). The spring is now
+// turned by half the spin before the increment and half after (contact.hpp,
+// shear_spring_mid_step): second order, bounded like the frictionless pack. docs/PERFORMANCE.md.
 
 // Normal springs only, default safety factor: bounded swing, no drift.
 TEST(StabilityExtended, UndampedFrictionlessPackOverAMillionStepsDoesNotDrift) {
@@ -45,17 +48,19 @@ TEST(StabilityExtended, UndampedFrictionlessPackAtSafetyFactor099OverAMillionSte
   EXPECT_LT(t.max_dev_second_half, 1.25 * t.max_dev_first_half);
 }
 
-// Sticking shear springs (mu = 0.5), default safety factor: the measured creep, bounded by 5% of
-// the largest kinetic energy over 10^6 steps (measured 3.5%). A change to the shear update that
-// makes this worse fails here.
-TEST(StabilityExtended, UndampedFrictionalPackCreepOverAMillionStepsStaysBelowFivePercent) {
+// Sticking shear springs (mu = 0.5), default safety factor: bounded, no drift. Measured with the
+// split twist: swing 0.63 % (first half 0.63 %, second 0.57 %, final +0.10 %); before it, 3.5 %
+// and rising. Same bounds as the frictionless pack.
+TEST(StabilityExtended, UndampedFrictionalPackOverAMillionStepsDoesNotDrift) {
   Scene s = cubic_pack(6, 1e-3, 1e-3, 1e7, 5e6, 0.5, 0.02);
   Simulation sim(std::move(s));
   const EnergyTrace t = run_energy(sim, 1000000, 100);
   std::printf("mu 0.5, 1e6 steps: max dev %.3e first half %.3e second half %.3e final %.3e\n",
               t.max_dev, t.max_dev_first_half, t.max_dev_second_half, t.final_dev);
   ASSERT_TRUE(t.finite);
-  EXPECT_LT(t.max_dev, 0.05);
+  EXPECT_LT(t.max_dev, 0.01);
+  // No drift: the second half swings no wider than the first (+25% for mode beats).
+  EXPECT_LT(t.max_dev_second_half, 1.25 * t.max_dev_first_half);
 }
 
 // A bounded box of 200 bouncing frictionless spheres under gravity, undamped, over 10^6 steps:
