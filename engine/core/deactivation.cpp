@@ -167,10 +167,13 @@ void Simulation::refresh_active_sets() {
 void Simulation::sleep_island(const std::vector<std::uint32_t>& members, std::uint8_t state) {
   auto& P = scene_.particles;
   Clumps& K = scene_.clumps;
-  const Vec3 g = scene_.options.gravity;
-  const double back = started_ ? dt_ : 0.0;
   const std::size_t k = islands_.size();
   double removed = 0;
+  // The ledger's kinetic and gravity terms before minus after (the potential moves with the
+  // velocity through the leapfrog's one-step-back position).
+  auto taken = [](const BodyEnergy& a, const BodyEnergy& b) {
+    return a.translation + a.rotation + a.potential - (b.translation + b.rotation + b.potential);
+  };
   for (std::uint32_t i : members) {
     inert_[i] = state;
     island_of_[i] = std::int32_t(k);
@@ -180,21 +183,18 @@ void Simulation::sleep_island(const std::vector<std::uint32_t>& members, std::ui
     if (c >= 0) {
       if (K.members[K.first[std::size_t(c)]] != i) continue; // once per clump, at its first member
       const std::size_t cc = std::size_t(c);
-      const Vec3 v = clump_velocity(cc);
-      const Vec3 L = started_ ? K.ang_mom[cc] - K.torque[cc] * (0.5 * dt_) : K.ang_mom[cc];
-      removed += 0.5 * K.mass[cc] * norm2(v) + 0.5 * dot(K.omega(cc, L), L) +
-                 K.mass[cc] * dot(g, K.vel[cc]) * back;
+      const BodyEnergy before = clump_energy(cc);
       K.vel[cc] = K.ang_mom[cc] = K.force[cc] = K.torque[cc] = clump_acc_[cc] = Vec3{};
       for (std::uint32_t e = K.first[cc]; e < K.first[cc + 1]; ++e) {
         const auto m = K.members[e];
         P.vel[m] = P.omega[m] = acc_prev_[m] = alpha_prev_[m] = Vec3{};
       }
+      removed += taken(before, clump_energy(cc));
       continue;
     }
-    removed += 0.5 * P.mass[i] * norm2(velocity(i)) +
-               0.5 * P.inertia[i] * norm2(angular_velocity(i)) +
-               P.mass[i] * dot(g, P.vel[i]) * back;
+    const BodyEnergy before = particle_energy(i);
     P.vel[i] = P.omega[i] = acc_prev_[i] = alpha_prev_[i] = Vec3{};
+    removed += taken(before, particle_energy(i));
   }
   // Strain frozen with the island: its pairs with another inert end, its bonds likewise, and its
   // contacts with static walls and meshes (all evaluated in the step that just ended).

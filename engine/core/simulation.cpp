@@ -878,18 +878,16 @@ Ledger Simulation::ledger() const {
   Ledger L = acc_;
   const auto& P = scene_.particles;
   const std::size_t n = P.size(), nb = blocks_of(n);
-  const Vec3 g = scene_.options.gravity;
-  const double back = started_ ? dt_ : 0.0;
   std::vector<double> buf(3 * nb, 0.0);
 #pragma omp parallel for schedule(static) if (nb > 4)
   for (std::size_t b = 0; b < nb; ++b) {
     double kt = 0, kr = 0, pot = 0;
     for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
       if (P.flags[i] & kClumpMember) continue; // counted with its clump
-      const Vec3 v = velocity(i), w = angular_velocity(i);
-      kt += 0.5 * P.mass[i] * norm2(v);
-      kr += 0.5 * P.inertia[i] * norm2(w);
-      pot -= P.mass[i] * dot(g, P.pos[i] - P.vel[i] * back);
+      const BodyEnergy e = particle_energy(i);
+      kt += e.translation;
+      kr += e.rotation;
+      pot += e.potential;
     }
     buf[3 * b] = kt, buf[3 * b + 1] = kr, buf[3 * b + 2] = pot;
   }
@@ -901,13 +899,28 @@ Ledger Simulation::ledger() const {
   }
   const Clumps& K = scene_.clumps;
   for (std::size_t c = 0; c < K.size(); ++c) {
-    const Vec3 v = clump_velocity(c);
-    const Vec3 Lm = started_ ? K.ang_mom[c] - K.torque[c] * (0.5 * dt_) : K.ang_mom[c];
-    L.kinetic_translation += 0.5 * K.mass[c] * norm2(v);
-    L.kinetic_rotation += 0.5 * dot(K.omega(c, Lm), Lm);
-    L.potential -= K.mass[c] * dot(g, K.pos[c] - K.vel[c] * back);
+    const BodyEnergy e = clump_energy(c);
+    L.kinetic_translation += e.translation;
+    L.kinetic_rotation += e.rotation;
+    L.potential += e.potential;
   }
   return L;
+}
+
+// Potential at the ledger time: positions one step back (x(t) = x(t + dt) - v(t + dt/2) dt).
+Simulation::BodyEnergy Simulation::particle_energy(std::size_t i) const {
+  const auto& P = scene_.particles;
+  const double back = started_ ? dt_ : 0.0;
+  return {0.5 * P.mass[i] * norm2(velocity(i)), 0.5 * P.inertia[i] * norm2(angular_velocity(i)),
+          -(P.mass[i] * dot(scene_.options.gravity, P.pos[i] - P.vel[i] * back))};
+}
+
+Simulation::BodyEnergy Simulation::clump_energy(std::size_t c) const {
+  const Clumps& K = scene_.clumps;
+  const double back = started_ ? dt_ : 0.0;
+  const Vec3 Lm = started_ ? K.ang_mom[c] - K.torque[c] * (0.5 * dt_) : K.ang_mom[c];
+  return {0.5 * K.mass[c] * norm2(clump_velocity(c)), 0.5 * dot(K.omega(c, Lm), Lm),
+          -(K.mass[c] * dot(scene_.options.gravity, K.pos[c] - K.vel[c] * back))};
 }
 
 std::size_t Simulation::touching_contacts() const {

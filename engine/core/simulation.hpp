@@ -152,6 +152,14 @@ private:
   void compute_critical_dt(bool initial);
   std::string time_step_diagnosis() const; // why dt > the current critical step
   bool stiffness_changed(); // wall or bond-group stiffness changed since the last call
+  // The ledger's kinetic (Eq. 6) and gravity terms of one free particle or one clump, now: what
+  // ledger() sums, and what deactivation takes out of a body it stops.
+  struct BodyEnergy {
+    double translation, rotation, potential;
+  };
+  BodyEnergy particle_energy(std::size_t i) const;
+  BodyEnergy clump_energy(std::size_t c) const;
+
   // Deactivation (deactivation.cpp).
   enum : std::uint8_t { kActive = 0, kAsleep = 1, kExited = 2 };
   void init_deactivation();
