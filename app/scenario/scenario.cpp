@@ -294,6 +294,9 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     s.run.history_interval = r.number("history_interval", 0);
     s.run.snapshot_interval = r.non_negative("snapshot_interval", 0);
     s.run.contact_snapshots = r.boolean("contacts", false);
+    // The energy ledger (history's ledger columns, summary energy, the energy probe). Off: none
+    // of it is computed (SceneOptions::energy), the motion is the same.
+    opt.energy = r.boolean("energy", true);
     s.frames = r.choice("frames", "", {"", "displacement", "cracks", "forces", "pressure"});
     r.finish();
     if (!s.frames.empty() && !(s.run.snapshot_interval > 0))
@@ -450,6 +453,9 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
       p.min_time = r.non_negative("min_time", 0);
     }
     r.finish();
+    if (p.type == "energy" && !opt.energy)
+      r.fail_here(where + ": the energy probe needs the ledger, which [output] energy = false "
+                          "turns off");
     s.probes.push_back(p);
   });
 

@@ -56,6 +56,10 @@ struct BondKinematics {
   double ri, rj;  // radii
   double m_eff;   // reduced mass
   double dt;
+  // false: the run keeps no energy ledger (SceneOptions::energy); a model may then skip e_strain,
+  // de_visc, de_fric and e_released (the engine does not read them). A model that ignores this
+  // stays correct, only slower.
+  bool ledger = true;
 };
 
 // Per-bond state kept from step to step.

@@ -36,10 +36,10 @@ inline void bonded_spring(const BondKinematics& k, const BondParams& p, BondStat
   s.fn = bonded_normal_force(k, p, s);
   s.fs = rotate_shear_into_plane(s.fs, k.n, k.w_twist, k.dt) - vs * (p.ks * k.dt);
   const Vec3 fd = bond_dashpot(k, p, true);
-  r.de_visc = -0.5 * dot(s.damp + fd, k.v_rel) * k.dt;
-  s.damp = fd;
+  if (k.ledger) r.de_visc = -0.5 * dot(s.damp + fd, k.v_rel) * k.dt;
+  s.damp = fd; // this step's dashpot: release() still applies it
   r.force = k.n * s.fn + s.fs + fd;
-  r.e_strain = 0.5 * s.fn * s.fn / p.kn + (p.ks > 0 ? 0.5 * norm2(s.fs) / p.ks : 0);
+  if (k.ledger) r.e_strain = 0.5 * s.fn * s.fn / p.kn + (p.ks > 0 ? 0.5 * norm2(s.fs) / p.ks : 0);
 }
 
 // Broken bond: a frictional linear contact (no tension) whose shear is capped by cap(F_n) — the
@@ -68,14 +68,14 @@ inline void broken_frictional_with(const BondKinematics& k, const BondParams& p,
   if (f2 > cap * cap) {
     fs *= cap / std::sqrt(f2);
     sliding = true;
-    r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
+    if (k.ledger) r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
   }
   s.fs = fs;
   const Vec3 fd = bond_dashpot(k, p, !sliding);
-  r.de_visc += -0.5 * dot(s.damp + fd, k.v_rel) * k.dt;
+  if (k.ledger) r.de_visc += -0.5 * dot(s.damp + fd, k.v_rel) * k.dt;
   s.damp = fd;
   r.force = k.n * s.fn + fs + fd;
-  r.e_strain = 0.5 * s.fn * s.fn / p.kn + (p.ks > 0 ? 0.5 * norm2(fs) / p.ks : 0);
+  if (k.ledger) r.e_strain = 0.5 * s.fn * s.fn / p.kn + (p.ks > 0 ? 0.5 * norm2(fs) / p.ks : 0);
 }
 
 inline void broken_frictional(const BondKinematics& k, const BondParams& p, BondState& s,

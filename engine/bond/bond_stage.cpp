@@ -118,6 +118,7 @@ void Simulation::bond_stage() {
   std::vector<double> buf(6 * nb, 0.0);
   std::vector<std::vector<Crack>> block_cracks(nb);
   const double max_ratio = scene_.options.max_overlap_ratio;
+  const bool ledger = scene_.options.energy; // else the models may skip their energy terms
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
     double* out = &buf[6 * b];
@@ -138,6 +139,7 @@ void Simulation::bond_stage() {
       k.w_twist = (P.omega[i] + P.omega[j]) * 0.5;
       k.m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
       k.dt = dt;
+      k.ledger = ledger;
       const BondParams& g = scene_.bond_groups[B.group[q]];
       k.v_rel_now =
           g.beta_n > 0 || g.beta_s > 0 ? relative_velocity_now(i, j, k.n, li, lj) : k.v_rel;
@@ -162,18 +164,22 @@ void Simulation::bond_stage() {
       B.force[q] = r.force;
       B.torque_j[q] = (at_centres ? Vec3{} : cross(k.n * (-lj), r.force)) + r.moment;
       B.torque_i[q] = (at_centres ? Vec3{} : cross(k.n * li, -r.force)) - r.moment;
-      out[0] += r.e_strain;
-      if (strain_out) strain_out[q] = r.e_strain;
-      out[1] += r.de_visc;
-      out[2] += r.de_fric;
-      out[3] += r.e_released;
+      if (ledger) {
+        out[0] += r.e_strain;
+        if (strain_out) strain_out[q] = r.e_strain;
+        out[1] += r.de_visc;
+        out[2] += r.de_fric;
+        out[3] += r.e_released;
+      }
     }
   }
   for (std::size_t b = 0; b < nb; ++b) {
-    strain_now_ += buf[6 * b];
-    acc_.dissipated_viscous += buf[6 * b + 1];
-    acc_.dissipated_friction += buf[6 * b + 2];
-    acc_.dissipated_bond += buf[6 * b + 3];
+    if (ledger) {
+      strain_now_ += buf[6 * b];
+      acc_.dissipated_viscous += buf[6 * b + 1];
+      acc_.dissipated_friction += buf[6 * b + 2];
+      acc_.dissipated_bond += buf[6 * b + 3];
+    }
     cracks_.insert(cracks_.end(), block_cracks[b].begin(), block_cracks[b].end());
     if (buf[6 * b + 4] > 0) {
       const std::size_t q = std::size_t(buf[6 * b + 4] - 1);

@@ -80,8 +80,10 @@ struct SmoothJoint {
 
     if (!intact && k.gap >= 0 && (un > 0 || norm2(ds) >= (k.ri + k.rj) * (k.ri + k.rj))) {
       // Hand-back: what the joint still stores is lost with it (as at a contact's separation).
-      r.de_fric += stored_energy(p, s.fn, s.fs);
-      r.de_visc += -0.5 * dot(s.damp, vc) * k.dt;
+      if (k.ledger) {
+        r.de_fric += stored_energy(p, s.fn, s.fs);
+        r.de_visc += -0.5 * dot(s.damp, vc) * k.dt;
+      }
       s.fn = 0;
       s.fs = s.damp = Vec3{};
       s.aux[2] = kJointHandedBack;
@@ -95,10 +97,10 @@ struct SmoothJoint {
       s.fn = -p.kn * un;                              // Eq. II.1
       s.fs = in_plane(s.fs, nj) - vs * (p.ks * k.dt); // Eq. II.2
       const Vec3 fd = dashpot(k, p, nj, vc_now, true);
-      r.de_visc = -0.5 * dot(s.damp + fd, vc) * k.dt;
-      s.damp = fd;
+      if (k.ledger) r.de_visc = -0.5 * dot(s.damp + fd, vc) * k.dt;
+      s.damp = fd; // this step's dashpot: the release below still applies it
       r.force = nj * s.fn + s.fs + fd;
-      r.e_strain = stored_energy(p, s.fn, s.fs);
+      if (k.ledger) r.e_strain = stored_energy(p, s.fn, s.fs);
       if (s.fn < -p.phi_nt)
         r.broke = BreakMode::Tensile; // Eq. II.3
       else if (norm(s.fs) > new_bond_peak_shear(p, s.fn))
@@ -111,8 +113,10 @@ struct SmoothJoint {
       const double cap = residual_shear(p, s.fn), f2 = norm2(s.fs);
       if (f2 > cap * cap) s.fs *= f2 > 0 ? cap / std::sqrt(f2) : 0.0;
       r.force = nj * s.fn + s.fs + s.damp;
-      r.e_strain = stored_energy(p, s.fn, s.fs);
-      r.e_released = before - r.e_strain;
+      if (k.ledger) {
+        r.e_strain = stored_energy(p, s.fn, s.fs);
+        r.e_released = before - r.e_strain;
+      }
       r.intact_after = false;
       return;
     }
@@ -121,8 +125,10 @@ struct SmoothJoint {
     // dilation; the grains may overlap while they slide.
     r.intact_after = false;
     if (un >= 0) { // open: nothing carried
-      r.de_fric += stored_energy(p, s.fn, s.fs);
-      r.de_visc += -0.5 * dot(s.damp, vc) * k.dt;
+      if (k.ledger) {
+        r.de_fric += stored_energy(p, s.fn, s.fs);
+        r.de_visc += -0.5 * dot(s.damp, vc) * k.dt;
+      }
       s.fn = 0;
       s.fs = s.damp = Vec3{};
       r.force = Vec3{};
@@ -137,14 +143,14 @@ struct SmoothJoint {
     if (f2 > cap * cap) {
       fs *= cap / std::sqrt(f2);
       sliding = true;
-      r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
+      if (k.ledger) r.de_fric += slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
     }
     s.fs = fs;
     const Vec3 fd = dashpot(k, p, nj, vc_now, !sliding);
-    r.de_visc += -0.5 * dot(s.damp + fd, vc) * k.dt;
+    if (k.ledger) r.de_visc += -0.5 * dot(s.damp + fd, vc) * k.dt;
     s.damp = fd;
     r.force = nj * s.fn + fs + fd;
-    r.e_strain = stored_energy(p, s.fn, fs);
+    if (k.ledger) r.e_strain = stored_energy(p, s.fn, fs);
   }
 
   // The joint acts along joint_normal: it must be a unit vector (a zero-length one has no plane).

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 namespace rl {
 
@@ -16,22 +18,38 @@ void Simulation::wall_stage() {
   auto& P = scene_.particles;
   const double dt = dt_;
   const double* dm = dashpot_mass();
-  for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
-    Wall& wall = scene_.walls[w];
-    WallContacts& W = wall_contacts_[w];
-    const std::size_t nc = W.particle.size();
-    const std::size_t nb = blocks_of(nc);
-    // strain, viscous, friction, work, fx, fy, fz, fn, contacts
-    constexpr int kF = 9;
-    std::vector<double> buf(kF * nb, 0.0);
-    // Sleeping particles against a static wall: not evaluated, their last force still loads it.
-    const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
-    const bool skip_inert = inert && wall_static_[w];
-    double* strain_out = W.strain.empty() ? nullptr : W.strain.data();
-    if (inert) block_wakes_.resize(std::max(block_wakes_.size(), nb));
-#pragma omp parallel for schedule(static) if (nb > 1)
-    for (std::size_t b = 0; b < nb; ++b) {
-      double* out = &buf[kF * b];
+  const std::size_t nw = scene_.walls.size();
+  // One parallel loop over the blocks of every wall's candidates (a box wall of a few hundred
+  // candidates is a single block: looping wall by wall left the other threads idle), each block's
+  // sums in its own slot, summed per wall in block order: the same for any thread count.
+  std::vector<std::uint32_t> task_wall, task_first(nw + 1, 0);
+  std::size_t ncand = 0;
+  for (std::size_t w = 0; w < nw; ++w) {
+    const std::size_t nb = blocks_of(wall_contacts_[w].particle.size());
+    task_first[w + 1] = task_first[w] + std::uint32_t(nb);
+    task_wall.insert(task_wall.end(), nb, std::uint32_t(w));
+    ncand += wall_contacts_[w].particle.size();
+  }
+  const std::size_t ntask = task_wall.size();
+  // strain, viscous, friction, work, fx, fy, fz, fn, contacts
+  constexpr int kF = 9;
+  std::vector<double> buf(kF * ntask, 0.0);
+  const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
+  if (inert) block_wakes_.resize(std::max(block_wakes_.size(), ntask));
+  const bool ledger = scene_.options.energy;
+
+  auto blocks = [&](auto ledger_flag) {
+    constexpr bool kLedger = decltype(ledger_flag)::value;
+#pragma omp parallel for schedule(dynamic, 1) if (ntask > 1 && ncand > 2048)
+    for (std::size_t t = 0; t < ntask; ++t) {
+      const std::size_t w = task_wall[t], b = t - task_first[w];
+      const Wall& wall = scene_.walls[w];
+      WallContacts& W = wall_contacts_[w];
+      const std::size_t nc = W.particle.size();
+      // Sleeping particles against a static wall: not evaluated, their last force still loads it.
+      const bool skip_inert = inert && wall_static_[w];
+      double* strain_out = kLedger && !W.strain.empty() ? W.strain.data() : nullptr;
+      double* out = &buf[kF * t];
       const std::size_t end = std::min(nc, (b + 1) * kBlock);
       for (std::size_t c = b * kBlock; c < end; ++c) {
         const std::uint32_t i = W.particle[c];
@@ -47,8 +65,10 @@ void Simulation::wall_stage() {
         ContactKinematics k;
         if (!wall_contact(wall, P.pos[i], P.radius[i], k.n, k.overlap)) {
           if (W.touching[c]) {
-            if (wall.contact.ks > 0) out[2] += 0.5 * norm2(h.shear) / wall.contact.ks;
-            out[1] += -0.5 * dot(h.damp, P.vel[i] - wall.velocity) * dt;
+            if constexpr (kLedger) {
+              if (wall.contact.ks > 0) out[2] += 0.5 * norm2(h.shear) / wall.contact.ks;
+              out[1] += -0.5 * dot(h.damp, P.vel[i] - wall.velocity) * dt;
+            }
             h = ContactHistory{};
             W.touching[c] = 0;
           }
@@ -71,40 +91,53 @@ void Simulation::wall_stage() {
                         cross(P.omega[i] + alpha_prev_[i] * h, k.n * lp) - v_wall;
         }
         ContactResult r;
-        dispatch_contact(wall.contact.model, k, wall.contact, h, r);
+        dispatch_contact<kLedger>(wall.contact.model, k, wall.contact, h, r);
         W.touching[c] = 1;
         W.force[c] = r.force;
         W.torque[c] = cross(k.n * (-lp), r.force);
         W.fn[c] = r.fn;
         if (strain_out) strain_out[c] = r.e_strain;
-        if (inert && inert[i] == kAsleep) block_wakes_[b].push_back(i); // a moving wall touches it
-        out[0] += r.e_strain;
-        out[1] += r.de_visc;
-        out[2] += r.de_fric;
-        out[3] += dot(r.force, v_wall) * dt;
+        if (inert && inert[i] == kAsleep) block_wakes_[t].push_back(i); // a moving wall touches it
+        if constexpr (kLedger) {
+          out[0] += r.e_strain;
+          out[1] += r.de_visc;
+          out[2] += r.de_fric;
+          out[3] += dot(r.force, v_wall) * dt;
+        }
         out[4] -= r.force.x, out[5] -= r.force.y, out[6] -= r.force.z;
         out[7] += dot(r.force, k.n);
         out[8] += 1;
       }
     }
+  };
+  if (ledger)
+    blocks(std::true_type{});
+  else
+    blocks(std::false_type{});
+
+  for (std::size_t w = 0; w < nw; ++w) {
+    Wall& wall = scene_.walls[w];
+    const WallContacts& W = wall_contacts_[w];
     double sum[kF] = {};
-    for (std::size_t b = 0; b < nb; ++b) {
+    for (std::size_t t = task_first[w]; t < task_first[w + 1]; ++t) {
       for (int q = 0; q < kF; ++q)
-        sum[q] += buf[kF * b + q];
+        sum[q] += buf[kF * t + q];
       if (inert) {
-        wake_requests_.insert(wake_requests_.end(), block_wakes_[b].begin(), block_wakes_[b].end());
-        block_wakes_[b].clear();
+        wake_requests_.insert(wake_requests_.end(), block_wakes_[t].begin(), block_wakes_[t].end());
+        block_wakes_[t].clear();
       }
     }
-    strain_now_ += sum[0];
-    acc_.dissipated_viscous += sum[1];
-    acc_.dissipated_friction += sum[2];
-    acc_.wall_work += sum[3];
-    wall.work += sum[3];
+    if (ledger) {
+      strain_now_ += sum[0];
+      acc_.dissipated_viscous += sum[1];
+      acc_.dissipated_friction += sum[2];
+      acc_.wall_work += sum[3];
+      wall.work += sum[3];
+    }
     wall.force = {sum[4], sum[5], sum[6]};
     wall.normal_force = sum[7];
     wall.contacts = int(sum[8]);
-    for (std::size_t c = 0; c < nc; ++c) { // serial, fixed order: deterministic
+    for (std::size_t c = 0; c < W.particle.size(); ++c) { // serial, fixed order: deterministic
       if (!W.touching[c] || (inert && inert[W.particle[c]])) continue;
       P.force[W.particle[c]] += W.force[c];
       P.torque[W.particle[c]] += W.torque[c];

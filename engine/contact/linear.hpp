@@ -16,6 +16,9 @@ namespace rl {
 struct LinearContact {
   static constexpr std::string_view name = "linear";
 
+  // kLedger false: the energy terms (e_strain, de_visc, de_fric) and the dashpot history they
+  // need are not computed (SceneOptions::energy); the forces are the same bit for bit.
+  template <bool kLedger = true>
   static void compute(const ContactKinematics& k, const ContactParams& p, ContactHistory& h,
                       ContactResult& r) {
     const double vn = dot(k.v_rel, k.n); // > 0: separating
@@ -37,7 +40,7 @@ struct LinearContact {
       // Friction dissipates the work the shear force does on the pair over the step (trapezoid
       // against the half-step slip velocity, like the dashpots) minus what its spring stores:
       // zero while sticking, and consistent with the leapfrog's kinetic-energy bookkeeping.
-      r.de_fric = slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
+      if constexpr (kLedger) r.de_fric = slip_dissipation(fs_old, fs, vs, p.ks, k.dt);
     }
     fs = twist_in_plane(fs, k.n, k.w_twist, 0.5 * k.dt);
     h.shear = fs;
@@ -51,12 +54,15 @@ struct LinearContact {
     // Energy dissipated over the step, trapezoid of the previous and current dashpot forces
     // against the half-step velocity: summed over steps this equals sum F_d(t) . v(t), the
     // leapfrog's own kinetic-energy bookkeeping.
-    r.de_visc = -0.5 * dot(h.damp + fd, k.v_rel) * k.dt;
-    h.damp = fd;
+    if constexpr (kLedger) {
+      r.de_visc = -0.5 * dot(h.damp + fd, k.v_rel) * k.dt;
+      h.damp = fd;
+    }
 
     r.force = k.n * r.fn + fs + fd;
-    r.e_strain =
-        0.5 * (p.kn > 0 ? r.fn * r.fn / p.kn : 0) + 0.5 * (p.ks > 0 ? norm2(fs) / p.ks : 0);
+    if constexpr (kLedger)
+      r.e_strain =
+          0.5 * (p.kn > 0 ? r.fn * r.fn / p.kn : 0) + 0.5 * (p.ks > 0 ? norm2(fs) / p.ks : 0);
   }
 };
 

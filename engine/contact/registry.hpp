@@ -1,5 +1,6 @@
 // The contact laws the engine knows. A new law is one header (a struct with `name` and a static
-// `compute`, see linear.hpp) plus one line in ContactModels below. The hot loop dispatches with a
+// `template <bool kLedger> compute`, see linear.hpp: with kLedger false it may skip its energy
+// terms) plus one line in ContactModels below. The hot loop dispatches with a
 // compile-time generated switch (dispatch_contact), never a virtual call.
 #pragma once
 
@@ -36,10 +37,13 @@ inline std::string contact_model_names() {
   return s;
 }
 
+template <bool kLedger = true>
 inline void dispatch_contact(std::uint8_t model, const ContactKinematics& k, const ContactParams& p,
                              ContactHistory& h, ContactResult& r) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
-    ((model == I ? (std::tuple_element_t<I, ContactModels>::compute(k, p, h, r), true) : false) ||
+    ((model == I
+          ? (std::tuple_element_t<I, ContactModels>::template compute<kLedger>(k, p, h, r), true)
+          : false) ||
      ...);
   }
   (std::make_index_sequence<kContactModelCount>{});

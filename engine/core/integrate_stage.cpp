@@ -21,6 +21,7 @@ void Simulation::integrate_stage() {
   const double gamma = scene_.options.background_damping;
   const bool two_d = scene_.options.dim == 2;
   const bool first = !started_;
+  const bool ledger = scene_.options.energy; // the local-damping dissipation is a ledger term
   const std::size_t nb = blocks_of(n);
   const std::uint8_t* inert = any_inert_ ? inert_.data() : nullptr;
   const double vs2 = scene_.options.sleep_speed * scene_.options.sleep_speed;
@@ -54,7 +55,7 @@ void Simulation::integrate_stage() {
         if (first) v_old -= a * (0.5 * dt); // initial v(0) -> v(-dt/2)
         const Vec3 v_new = v_old + a * dt;
         acc_prev_[i] = a;
-        if (alpha > 0 || gamma > 0) {
+        if (ledger && (alpha > 0 || gamma > 0)) {
           const Vec3 fd = (alpha > 0 ? damp(f + g * m, P.vel[i]) : Vec3{}) + drag;
           out[0] -= dot(fd, (v_old + v_new) * 0.5) * dt;
         }
@@ -70,7 +71,7 @@ void Simulation::integrate_stage() {
         if (first) w_old -= aw * (0.5 * dt);
         const Vec3 w_new = w_old + aw * dt;
         alpha_prev_[i] = aw;
-        if (alpha > 0 || gamma > 0) {
+        if (ledger && (alpha > 0 || gamma > 0)) {
           const Vec3 td = (alpha > 0 ? damp(t, P.omega[i]) : Vec3{}) + tdrag;
           out[0] -= dot(td, (w_old + w_new) * 0.5) * dt;
         }

@@ -44,6 +44,12 @@ struct SceneOptions {
            (dim == 2 || domain_min.z < domain_max.z);
   }
   int threads = 0; // OpenMP threads; 0: the runtime's default
+  // The energy ledger (ch. IV Eqs. 4-9): every contact's and bond's strain energy, dashpot and
+  // slip dissipation, local damping and wall work summed every step. Off (false) when nothing the
+  // run writes asks for energy: none of it is computed, the forces and motion are the same bit for
+  // bit, and Simulation::ledger() refuses (kinetic_energy() still works). Skip what a scene
+  // doesn't need: the bench cases and `[output] energy = false` scenarios run without it.
+  bool energy = true;
 };
 
 struct Scene {

@@ -355,7 +355,25 @@ Vec3 Simulation::angular_velocity(std::size_t i) const {
 Ledger Simulation::ledger() const {
   // Kinetic (Eq. 6) and gravity terms are evaluated here, on demand, so that steps nobody
   // records do not pay for them; the cumulative terms come from the stages.
+  if (!scene_.options.energy)
+    throw SceneError("the energy ledger is off for this run (SceneOptions::energy = false, "
+                     "[output] energy = false in a scenario): strain energy, dissipation and wall "
+                     "work were not computed; turn it on to record them");
   Ledger L = acc_;
+  const BodyEnergy e = body_energies();
+  L.kinetic_translation = e.translation;
+  L.kinetic_rotation = e.rotation;
+  L.potential = e.potential;
+  return L;
+}
+
+double Simulation::kinetic_energy() const {
+  const BodyEnergy e = body_energies();
+  return e.translation + e.rotation; // as Ledger::kinetic(), bit for bit
+}
+
+// The bodies' terms summed over fixed blocks in block order (the same for any thread count).
+Simulation::BodyEnergy Simulation::body_energies() const {
   const auto& P = scene_.particles;
   const std::size_t n = P.size(), nb = blocks_of(n);
   std::vector<double> buf(3 * nb, 0.0);
@@ -371,20 +389,20 @@ Ledger Simulation::ledger() const {
     }
     buf[3 * b] = kt, buf[3 * b + 1] = kr, buf[3 * b + 2] = pot;
   }
-  L.kinetic_translation = L.kinetic_rotation = L.potential = 0;
+  BodyEnergy sum{0, 0, 0};
   for (std::size_t b = 0; b < nb; ++b) {
-    L.kinetic_translation += buf[3 * b];
-    L.kinetic_rotation += buf[3 * b + 1];
-    L.potential += buf[3 * b + 2];
+    sum.translation += buf[3 * b];
+    sum.rotation += buf[3 * b + 1];
+    sum.potential += buf[3 * b + 2];
   }
   const Clumps& K = scene_.clumps;
   for (std::size_t c = 0; c < K.size(); ++c) {
     const BodyEnergy e = clump_energy(c);
-    L.kinetic_translation += e.translation;
-    L.kinetic_rotation += e.rotation;
-    L.potential += e.potential;
+    sum.translation += e.translation;
+    sum.rotation += e.rotation;
+    sum.potential += e.potential;
   }
-  return L;
+  return sum;
 }
 
 // Potential at the ledger time: positions one step back (x(t) = x(t + dt) - v(t + dt/2) dt).

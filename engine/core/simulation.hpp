@@ -91,8 +91,12 @@ public:
   // Velocities synchronised to the current time (leapfrog keeps them at half steps).
   Vec3 velocity(std::size_t i) const;
   Vec3 angular_velocity(std::size_t i) const;
-  // The ledger at the current time (kinetic and strain terms are evaluated now).
+  // The ledger at the current time (kinetic and strain terms are evaluated now). Throws a
+  // SceneError when the scene runs without it (SceneOptions::energy false).
   Ledger ledger() const;
+  bool ledger_on() const { return scene_.options.energy; }
+  // Kinetic energy (translation + rotation, Eq. 6) at the ledger time, with or without the ledger.
+  double kinetic_energy() const;
   std::size_t touching_contacts() const;
 
   // Parameters of a contact between two materials (indices into scene().materials).
@@ -159,6 +163,7 @@ private:
   };
   BodyEnergy particle_energy(std::size_t i) const;
   BodyEnergy clump_energy(std::size_t c) const;
+  BodyEnergy body_energies() const; // the sums over every body (ledger(), kinetic_energy())
 
   // Deactivation (deactivation.cpp).
   enum : std::uint8_t { kActive = 0, kAsleep = 1, kExited = 2 };

@@ -239,7 +239,7 @@ public:
 
   void on_step(const Simulation& s) override {
     const auto& P = s.particles();
-    const double ke = s.ledger().kinetic() / double(std::max<std::size_t>(1, P.size()));
+    const double ke = s.kinetic_energy() / double(std::max<std::size_t>(1, P.size()));
     settled_ = s.time() >= min_time_ && ke < ke_;
   }
   bool wants_stop() const override { return settled_; }
@@ -250,7 +250,7 @@ public:
     json r;
     r["settled"] = settled_;
     r["kinetic_energy_per_particle"] =
-        s.ledger().kinetic() / double(std::max<std::size_t>(1, s.particles().size()));
+        s.kinetic_energy() / double(std::max<std::size_t>(1, s.particles().size()));
     r["kinetic_energy_threshold"] = ke_;
     r["weight"] = weight(s);
     r["measured"] = {{"floor_load", s.walls()[floor_].normal_force},

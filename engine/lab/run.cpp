@@ -126,7 +126,7 @@ nlohmann::json walls_json(const Simulation& sim) {
     j["normal_force"] = w.normal_force;
     j["stress"] = w.stress();
     j["contacts"] = w.contacts;
-    j["work"] = w.work;
+    if (sim.ledger_on()) j["work"] = w.work;
     ws.push_back(j);
   }
   return ws;
@@ -180,19 +180,23 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
                         {"walls", T.walls},   {"integrate", T.integrate}, {"clumps", T.clumps},
                         {"meshes", T.meshes}, {"deactivation", T.sleep}};
   s["outputs"] = {{"snapshots", o.snapshots}, {"history_rows", o.history_rows}};
-  const Ledger L = sim.ledger();
-  s["energy"] = {{"time", sim.ledger_time()},
-                 {"kinetic_translation", L.kinetic_translation},
-                 {"kinetic_rotation", L.kinetic_rotation},
-                 {"strain", L.strain},
-                 {"potential", L.potential},
-                 {"dissipated_viscous", L.dissipated_viscous},
-                 {"dissipated_friction", L.dissipated_friction},
-                 {"dissipated_local", L.dissipated_local},
-                 {"dissipated_bond", L.dissipated_bond},
-                 {"wall_work", L.wall_work},
-                 {"deactivated", L.deactivated},
-                 {"total", L.total()}};
+  if (!sim.ledger_on()) {
+    s["energy"] = nullptr; // the run kept no ledger ([output] energy = false)
+  } else {
+    const Ledger L = sim.ledger();
+    s["energy"] = {{"time", sim.ledger_time()},
+                   {"kinetic_translation", L.kinetic_translation},
+                   {"kinetic_rotation", L.kinetic_rotation},
+                   {"strain", L.strain},
+                   {"potential", L.potential},
+                   {"dissipated_viscous", L.dissipated_viscous},
+                   {"dissipated_friction", L.dissipated_friction},
+                   {"dissipated_local", L.dissipated_local},
+                   {"dissipated_bond", L.dissipated_bond},
+                   {"wall_work", L.wall_work},
+                   {"deactivated", L.deactivated},
+                   {"total", L.total()}};
+  }
   nlohmann::json r = nlohmann::json::object();
   for (const auto& p : probes)
     r[p->name()] = p->results(sim);

@@ -14,20 +14,14 @@ HistoryWriter::HistoryWriter(const std::string& path, const Simulation& sim,
     : probes_(probes) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  columns_ = {"step",
-              "time",
-              "kinetic_translation",
-              "kinetic_rotation",
-              "strain",
-              "potential",
-              "dissipated_viscous",
-              "dissipated_friction",
-              "dissipated_local",
-              "dissipated_bond",
-              "wall_work",
-              "deactivated",
-              "ledger_total",
-              "contacts"};
+  // Without the energy ledger (SceneOptions::energy false) the ledger columns are left out.
+  columns_ = {"step", "time"};
+  if (sim.ledger_on())
+    columns_.insert(columns_.end(),
+                    {"kinetic_translation", "kinetic_rotation", "strain", "potential",
+                     "dissipated_viscous", "dissipated_friction", "dissipated_local",
+                     "dissipated_bond", "wall_work", "deactivated", "ledger_total"});
+  columns_.push_back("contacts");
   if (!sim.bonds().i.empty())
     columns_.insert(columns_.end(), {"bonds_intact", "cracks_tensile", "cracks_shear"});
   for (const auto& w : sim.walls()) {
@@ -48,22 +42,15 @@ HistoryWriter::~HistoryWriter() {
 }
 
 void HistoryWriter::write(const Simulation& sim) {
-  const Ledger L = sim.ledger();
   row_.clear();
-  row_ = {double(sim.steps()),
-          sim.ledger_time(),
-          L.kinetic_translation,
-          L.kinetic_rotation,
-          L.strain,
-          L.potential,
-          L.dissipated_viscous,
-          L.dissipated_friction,
-          L.dissipated_local,
-          L.dissipated_bond,
-          L.wall_work,
-          L.deactivated,
-          L.total(),
-          double(sim.touching_contacts())};
+  row_ = {double(sim.steps()), sim.ledger_time()};
+  if (sim.ledger_on()) {
+    const Ledger L = sim.ledger();
+    row_.insert(row_.end(), {L.kinetic_translation, L.kinetic_rotation, L.strain, L.potential,
+                             L.dissipated_viscous, L.dissipated_friction, L.dissipated_local,
+                             L.dissipated_bond, L.wall_work, L.deactivated, L.total()});
+  }
+  row_.push_back(double(sim.touching_contacts()));
   if (!sim.bonds().i.empty()) {
     double tensile = 0;
     for (const auto& c : sim.cracks())

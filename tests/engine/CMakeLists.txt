@@ -9,6 +9,7 @@ add_executable(test_engine
   test_deactivation.cpp
   test_scenario.cpp
   test_verify_samples.cpp
+  test_energy_switch.cpp
 )
 target_link_libraries(test_engine PRIVATE rocklab_engine rocklab_scenario GTest::gtest_main)
 target_compile_definitions(test_engine PRIVATE ROCKLAB_SAMPLES="${PROJECT_SOURCE_DIR}/samples"
