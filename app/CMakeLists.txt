@@ -60,6 +60,7 @@ add_executable(rocklab
   cli/cmd_bench.cpp
   cli/progress.cpp
   cli/bench_cases.cpp
+  cli/peer_export.cpp
   cli/accuracy_study.cpp
   cli/cmd_triaxial.cpp
   cli/cmd_sweep.cpp

@@ -25,6 +25,7 @@ BenchCase granular_dense(std::size_t n, bool quick) {
   m.damping_normal = 0.05;
   s.materials.push_back(m);
   s.options.safety_factor = 0.3;
+  s.options.energy = false; // the bench reads no ledger (the *-ledger cases do)
   // A confined, compressed simple-cubic pack: every lattice neighbour overlaps by ~1e-4 of the
   // diameter (radii scattered by +-2e-5, less than the overlap, so every contact stays closed):
   // coordination 6 inside, as in a dense random pack, the pack at rest under gravity.
@@ -146,9 +147,66 @@ BenchCase granular_asleep(std::size_t n, bool quick) {
   return b;
 }
 
+BenchCase granular_flow(std::size_t n, bool quick) {
+  // A random polydisperse pack that moves: the neighbour search and the list rebuilds count.
+  // Radii uniform in [0.8, 1.2] mm, centres on a jittered cubic lattice of 2.5 mm (no overlaps at
+  // the start, solid fraction ~0.28), the column falling at 6 m/s onto the floor of the same
+  // six-wall box as granular-dense (room above), each grain with a random velocity of up to 1 m/s
+  // on top: a compaction front runs up the column while its top still falls and the grains
+  // collide, so the lists are rebuilt every few tens of steps. Contact law, walls and gravity as in
+  // granular-dense (k_n 1e7, k_s 5e6 N/m, mu 0.5, beta_n 0.05).
+  BenchCase b = granular_dense(n, quick);
+  b.name = "granular-flow-" + std::to_string(n / 1000) + "k";
+  Scene& s = b.scene;
+  const Material m = s.materials[0];
+  s.particles = Particles{};
+  const double r = 1e-3, a = 2.5e-3;
+  const long side = std::lround(std::cbrt(double(n)));
+  const long layers = std::max(1L, std::lround(double(n) / double(side * side)));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  s.particles.reserve(std::size_t(side * side * layers));
+  for (long z = 0; z < layers; ++z)
+    for (long y = 0; y < side; ++y)
+      for (long x = 0; x < side; ++x) {
+        const double ri = r * (1 + 0.2 * U(rng));
+        const double jit = 0.5 * (a - 2 * 1.2 * r); // keeps every pair apart
+        const Vec3 c{(x + 0.5) * a + jit * U(rng), (y + 0.5) * a + jit * U(rng),
+                     (z + 0.5) * a + jit * U(rng)};
+        Vec3 v{U(rng), U(rng), U(rng)};
+        if (norm2(v) > 1) v = v / norm(v);
+        v.z -= 6.0;
+        s.particles.add(c, ri, m.density, 0, 3, v);
+      }
+  const double extent[3] = {side * a, side * a, 1.25 * layers * a};
+  for (auto& w : s.walls) {
+    int ax = 0;
+    for (int q = 0; q < 3; ++q)
+      if (w.normal[q] != 0) ax = q;
+    const bool hi = w.normal[ax] < 0;
+    w.point = {};
+    w.point[ax] = hi ? extent[ax] : 0.0;
+    w.area = extent[(ax + 1) % 3] * extent[(ax + 2) % 3];
+  }
+  b.description = std::to_string(s.particles.size()) +
+                  " polydisperse spheres (r 0.8-1.2 mm), a loose random column falling at 6 m/s "
+                  "onto the floor of the box: compaction and collisions, lists rebuilt every few "
+                  "tens of steps";
+  return b;
+}
+
 namespace {
 constexpr std::size_t kSizes[] = {5000, 20000, 80000, 320000};
+
+// NAME-ledger: the case with the energy ledger on (what the ledger costs; every contact's and
+// bond's energy terms computed as a run that records energy computes them).
+BenchCase with_ledger(BenchCase b) {
+  b.name += "-ledger";
+  b.description += "; energy ledger on";
+  b.scene.options.energy = true;
+  return b;
 }
+} // namespace
 
 std::vector<std::string> bench_case_names() {
   std::vector<std::string> names;
@@ -156,18 +214,24 @@ std::vector<std::string> bench_case_names() {
     for (std::size_t n : kSizes)
       names.push_back(kind + std::to_string(n / 1000) + "k");
   names.push_back("granular-asleep-20k");
+  names.push_back("granular-flow-20k");
+  names.push_back("granular-dense-20k-ledger");
+  names.push_back("bonded-20k-ledger");
   return names;
 }
 
 std::vector<std::string> default_bench_cases(bool quick) {
   if (quick) // under two minutes on the 2-core VM, 1 and 2 threads
-    return {"granular-dense-5k", "granular-dense-20k", "granular-dense-80k", "bonded-20k",
-            "granular-asleep-20k"};
+    return {"granular-dense-5k", "granular-dense-20k",  "granular-dense-80k",
+            "bonded-20k",        "granular-asleep-20k", "granular-flow-20k"};
   return bench_case_names(); // every size, granular and bonded (320k: minutes)
 }
 
 BenchCase make_bench_case(const std::string& name, bool quick) {
   if (name == "granular-asleep-20k") return granular_asleep(20000, quick);
+  if (name == "granular-flow-20k") return granular_flow(20000, quick);
+  if (name == "granular-dense-20k-ledger") return with_ledger(granular_dense(20000, quick));
+  if (name == "bonded-20k-ledger") return with_ledger(bonded(20000, quick));
   for (std::size_t n : kSizes) {
     if (name == "granular-dense-" + std::to_string(n / 1000) + "k") return granular_dense(n, quick);
     if (name == "bonded-" + std::to_string(n / 1000) + "k") return bonded(n, quick);

@@ -27,7 +27,12 @@ BenchCase bonded(std::size_t n, bool quick);
 // asleep (what a resting body costs).
 BenchCase granular_asleep(std::size_t n, bool quick);
 
-// granular-dense-{5,20,80,320}k, bonded-{5,20,80,320}k and granular-asleep-20k.
+// granular-flow-20k: a loose random polydisperse column falling onto the floor of the box
+// (compaction and collisions; neighbour lists rebuilt every few tens of steps).
+BenchCase granular_flow(std::size_t n, bool quick);
+
+// granular-dense-{5,20,80,320}k, bonded-{5,20,80,320}k, granular-asleep-20k, granular-flow-20k
+// and granular-dense-20k-ledger, bonded-20k-ledger (energy ledger on).
 std::vector<std::string> bench_case_names();
 // What `rocklab bench` runs without --case: every case; with --quick, the small ones (5k-80k
 // granular, bonded-20k), short.

@@ -6,6 +6,7 @@
 #include "cli/accuracy_study.hpp"
 #include "cli/bench_cases.hpp"
 #include "cli/commands.hpp"
+#include "cli/peer_export.hpp"
 #include "core/simulation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -34,6 +35,7 @@ struct BenchArgs {
   int max_threads = 2;
   bool accuracy = false;
   std::string samples = ROCKLAB_SAMPLES_DIR;
+  std::string export_peers; // write the cases for bench/peers/ instead of running them
 };
 
 std::uint64_t state_hash(const Simulation& sim) { // FNV-1a over positions and velocities
@@ -85,6 +87,15 @@ std::string cpu_model() {
 int bench_command(const BenchArgs& a) {
   std::vector<std::string> cases = a.cases;
   if (cases.empty() && !a.accuracy) cases = default_bench_cases(a.quick);
+  if (!a.export_peers.empty()) {
+    for (const auto& name : cases) {
+      BenchCase bc = make_bench_case(name, a.quick);
+      const Simulation sim(bc.scene);
+      export_peer_case(bc, sim, a.export_peers);
+      std::printf("wrote %s/%s.{lammps,spheres,json}\n", a.export_peers.c_str(), name.c_str());
+    }
+    return 0;
+  }
   nlohmann::json out;
   out["machine"] = {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()}};
   out["quick"] = a.quick;
@@ -220,6 +231,9 @@ void register_bench(CLI::App& app) {
   cmd->add_flag("--accuracy", args->accuracy,
                 "Also run the error-against-time-step studies on samples/verify");
   cmd->add_option("--samples", args->samples, "The samples directory (for --accuracy)");
+  cmd->add_option("--export-peers", args->export_peers,
+                  "Write the cases' particles and parameters to DIR for the LAMMPS, LIGGGHTS and "
+                  "YADE decks of bench/peers/ (instead of running them)");
   cmd->callback([args] {
     const int rc = bench_command(*args);
     if (rc != 0) throw ExitCode{rc};
