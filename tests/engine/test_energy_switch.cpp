@@ -70,7 +70,9 @@ void expect_same_motion(Bonds bonds) {
   EXPECT_GT(L.dissipated_viscous, 0);
   EXPECT_GT(L.dissipated_local, 0);
   EXPECT_NE(L.wall_work, 0);
-  if (bonded) EXPECT_GT(a.cracks().size(), 0u);
+  if (bonded) {
+    EXPECT_GT(a.cracks().size(), 0u);
+  }
   // Off: the ledger is refused, the kinetic energy is still there, equal to the ledger's.
   EXPECT_THROW(b.ledger(), SceneError);
   EXPECT_FALSE(b.ledger_on());
