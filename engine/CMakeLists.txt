@@ -18,6 +18,11 @@ add_library(rocklab_engine STATIC
   record/history.cpp
   record/vtu_writer.cpp
   record/crack_writer.cpp
+  fluid/fluid_spec.cpp
+  fluid/planar_graph.cpp
+  fluid/network_build.cpp
+  fluid/fluid_stage.cpp
+  fluid/fluid_entry.cpp
   lab/probes.cpp
   lab/run.cpp
   lab/equilibrium.cpp

@@ -332,6 +332,7 @@ void Simulation::step() {
   if (!scene_.bonds.i.empty()) bond_stage();
   if (!scene_.walls.empty()) wall_stage();
   if (!scene_.meshes.empty()) mesh_stage();
+  if (fluid_) fluid_stage(); // pressures at x^n, their forces on the grains (engine/fluid)
   integrate_stage();
   if (scene_.clumps.size() > 0) clump_stage();
   if (!scene_.walls.empty()) move_walls();

@@ -9,10 +9,17 @@
 #include "search/neighbour_list.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace rl {
+
+class FluidNetwork; // engine/fluid/fluid_network.hpp
+struct FluidSpec;
+struct FluidDeleter { // defined with the network: Simulation needs only this declaration
+  void operator()(FluidNetwork* f) const;
+};
 
 // Contacts between particles (structure of arrays), one entry per Verlet candidate pair.
 struct ContactList {
@@ -54,6 +61,7 @@ struct StageTimes { // seconds spent per stage, cumulative
   double search = 0, contacts = 0, bonds = 0, walls = 0, integrate = 0, clumps = 0;
   double meshes = 0; // triangle-mesh walls (contact forces; their candidates count in search)
   double sleep = 0;  // deactivation: island checks and wakes
+  double fluid = 0;  // the fluid network (engine/fluid)
 };
 
 class Simulation {
@@ -141,6 +149,12 @@ public:
   // Changes the time step (e.g. after a lab phase); refused above the critical step.
   void set_time_step(double dt);
 
+  // The fluid network (2D; engine/fluid/fluid_network.hpp says how a lab uses it): built from the
+  // contacts now, then run once per step. Throws FluidSpecError/SceneError before any work.
+  void start_fluid(const FluidSpec& spec);
+  const FluidNetwork* fluid() const { return fluid_.get(); } // null: no fluid in this scene
+  FluidNetwork* fluid() { return fluid_.get(); }
+
 private:
   void rebuild();
   void contact_stage();
@@ -152,6 +166,7 @@ private:
   Vec3 relative_velocity_now(std::uint32_t i, std::uint32_t j, const Vec3& n, double li,
                              double lj) const;
   void integrate_stage();
+  void fluid_stage(); // engine/fluid/fluid_entry.cpp
   void move_walls();
   void compute_critical_dt(bool initial);
   std::string time_step_diagnosis() const; // why dt > the current critical step
@@ -241,6 +256,7 @@ private:
   double strain_now_ = 0;
   std::vector<double> block_buf_;
   StageTimes times_;
+  std::unique_ptr<FluidNetwork, FluidDeleter> fluid_;
 };
 
 } // namespace rl

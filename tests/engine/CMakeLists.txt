@@ -27,3 +27,8 @@ gtest_discover_tests(test_stability PROPERTIES LABELS engine DISCOVERY_TIMEOUT 6
 add_executable(test_stability_extended test_stability_extended.cpp)
 target_link_libraries(test_stability_extended PRIVATE rocklab_engine GTest::gtest_main)
 gtest_discover_tests(test_stability_extended PROPERTIES LABELS extended DISCOVERY_TIMEOUT 60)
+
+# The fluid network (engine/fluid): analytic checks, seconds in all.
+add_executable(test_fluid test_fluid.cpp)
+target_link_libraries(test_fluid PRIVATE rocklab_engine GTest::gtest_main)
+gtest_discover_tests(test_fluid PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,351 @@
+// The per-step work of the fluid network (fluid_network.hpp, "what one call does"): geometry and
+// apertures, pressure exchange at breakage, the sub-stepped explicit pressure update (Eqs.
+// III.3-III.4) with its stability limit, and the fluid forces on the grains.
+#include "fluid/fluid_network.hpp"
+
+#include "fluid/aperture.hpp"
+
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace rl {
+
+namespace {
+
+constexpr std::size_t kBlock = 1024; // reductions over fixed blocks, summed in block order
+
+std::size_t blocks_of(std::size_t n) {
+  return (n + kBlock - 1) / kBlock;
+}
+
+std::string g(double v) {
+  std::ostringstream o;
+  o.precision(4);
+  o << v;
+  return o.str();
+}
+
+} // namespace
+
+// 1. Pipe geometry and apertures from this step's forces; domain volumes and their change.
+void FluidNetwork::update_geometry(const Simulation& sim) {
+  if (sim.rebuilds() != rebuilds_seen_) resolve_contacts(sim);
+  const auto& P = sim.particles();
+  const BondList& B = sim.bonds();
+  const ContactList& C = sim.contacts();
+  const ApertureLaw& law = spec_.aperture;
+  const std::size_t ne = pi_.size();
+#pragma omp parallel for schedule(static) if (ne > 8192)
+  for (std::size_t k = 0; k < ne; ++k) {
+    const std::uint32_t i = pi_[k], j = pj_[k];
+    const double dx = P.pos[j].x - P.pos[i].x, dy = P.pos[j].y - P.pos[i].y;
+    const double dist = std::sqrt(dx * dx + dy * dy), inv = dist > 0 ? 1.0 / dist : 0.0;
+    ux_[k] = dx * inv, uy_[k] = dy * inv;
+    const double gap = dist - P.radius[i] - P.radius[j];
+    gap_[k] = gap;
+    // Normal force, compression positive, and the opening beyond force-free in tension.
+    double fn = 0, opening = std::max(gap, 0.0);
+    if (bond_[k] >= 0) {
+      const auto q = std::size_t(bond_[k]);
+      fn = B.state[q].fn;
+      if (B.intact[q] && fn <= 0) opening = -fn * inv_kn_[k]; // bonded across a gap: not the gap
+    } else if (contact_[k] >= 0 && C.touching[std::size_t(contact_[k])]) {
+      fn = C.fn[std::size_t(contact_[k])];
+    }
+    const double e = hydraulic_aperture(law, alpha_eff_[k], fn, opening, cap_[k]); // III.11
+    e_[k] = e;
+    C_[k] = e * e * e * inv_12muL_[k]; // III.3: q = C dp
+  }
+  const std::size_t nd = p_.size();
+  const bool pore = spec_.volume == VolumeReading::Pore;
+  auto dir = [&](std::uint32_t h, double& x, double& y) { // unit vector of half-edge h
+    const double s = h & 1 ? -1.0 : 1.0;
+    x = s * ux_[h >> 1], y = s * uy_[h >> 1];
+  };
+#pragma omp parallel for schedule(static) if (nd > 4096)
+  for (std::size_t d = 0; d < nd; ++d) {
+    const std::uint32_t c0 = corner_first_[d], c1 = corner_first_[d + 1];
+    const Vec3 o = P.pos[corner_v_[c0]]; // shoelace about a local origin: no cancellation
+    double area2 = 0;
+    for (std::uint32_t c = c0; c < c1; ++c) {
+      const Vec3 a = P.pos[corner_v_[c]], b = P.pos[corner_v_[c + 1 < c1 ? c + 1 : c0]];
+      area2 += (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    }
+    double v = 0.5 * area2; // x 1 m of thickness
+    area_[d] = v;
+    if (pore) {
+      // Minus the disc sectors inside the polygon: angle at each corner from the outgoing edge
+      // counter-clockwise to the incoming one (2 pi at a dangling tip).
+      double sectors = 0;
+      for (std::uint32_t c = c0; c < c1; ++c) {
+        double nx, ny, px, py;
+        dir(corner_out_[c], nx, ny);
+        dir(corner_in_[c], px, py);
+        px = -px, py = -py;
+        double th = (corner_in_[c] >> 1) == (corner_out_[c] >> 1)
+                        ? 2 * std::numbers::pi
+                        : std::atan2(nx * py - ny * px, nx * px + ny * py);
+        if (th <= 0) th += 2 * std::numbers::pi;
+        const double r = P.radius[corner_v_[c]];
+        sectors += 0.5 * th * r * r;
+      }
+      v = std::max(v - sectors, 0.01 * v);
+    }
+    V_[d] = v;
+    dV_[d] = v - V_prev_[d];
+  }
+}
+
+// 2. Bonds broken this step: Eq. III.5 (or the volume-weighted mean) on the pipe's two domains.
+void FluidNetwork::exchange_at_breakage(const Simulation& sim) {
+  const auto& cracks = sim.cracks();
+  const std::size_t n = sim.particles().size();
+  auto index_of = [&](std::int64_t id) -> std::int64_t {
+    if (dense_ids_) return id >= 0 && std::size_t(id) < n ? id : -1;
+    const auto it = std::lower_bound(sorted_ids_.begin(), sorted_ids_.end(), id);
+    return it != sorted_ids_.end() && *it == id
+               ? sorted_index_[std::size_t(it - sorted_ids_.begin())]
+               : -1;
+  };
+  for (; cracks_seen_ < cracks.size(); ++cracks_seen_) {
+    const Crack& cr = cracks[cracks_seen_];
+    std::int64_t i = index_of(cr.a), j = index_of(cr.b);
+    if (i < 0 || j < 0) continue;
+    if (i > j) std::swap(i, j);
+    const std::uint64_t key = std::uint64_t(i) << 32 | std::uint64_t(j);
+    const auto it = std::lower_bound(key_.begin(), key_.end(), key);
+    if (it == key_.end() || *it != key) continue; // not a pipe (e.g. inside the band)
+    const auto k = std::uint32_t(it - key_.begin());
+    BreakageEvent ev{sim.steps(), sim.time(), k, dom_a_[k], dom_b_[k], 0, 0, 0, 0, 0, 0};
+    if (pipe_flows(k)) {
+      const auto a = std::size_t(dom_a_[k]), b = std::size_t(dom_b_[k]);
+      ev.pa = p_[a], ev.pb = p_[b], ev.va = V_[a], ev.vb = V_[b];
+      ev.p_after = spec_.breakage == BreakageExchange::Average
+                       ? 0.5 * (ev.pa + ev.pb)
+                       : (ev.va * ev.pa + ev.vb * ev.pb) / (ev.va + ev.vb);
+      if (!held_[a] && !held_[b]) {
+        ev.created = (ev.va * (ev.p_after - ev.pa) + ev.vb * (ev.p_after - ev.pb)) / K_;
+        p_[a] = p_[b] = ev.p_after;
+        bal_.breakage_created += ev.created;
+      }
+    }
+    events_.push_back(ev);
+  }
+}
+
+// 3. Sub-stepped explicit update of Eq. III.4 with the geometry frozen over the step.
+void FluidNetwork::advance_pressures(const Simulation& sim, double dt) {
+  const std::size_t nd = p_.size(), nb = blocks_of(nd);
+  if (block_.size() < 4 * nb) block_.resize(4 * nb);
+    // Stable step: min over domains of V_d / (K_f sum_j C_j); exact for a bipartite regular
+    // network, a sufficient bound (Gershgorin) for any other.
+#pragma omp parallel for schedule(static) if (nb > 1)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double best = std::numeric_limits<double>::infinity(), at = -1;
+    for (std::size_t d = b * kBlock; d < std::min(nd, (b + 1) * kBlock); ++d) {
+      if (held_[d]) continue;
+      double s = 0;
+      for (std::uint32_t t = nb_first_[d]; t < nb_first_[d + 1]; ++t)
+        s += C_[nb_pipe_[t]];
+      const double lim = s > 0 ? V_[d] / (K_ * s) : std::numeric_limits<double>::infinity();
+      if (lim < best) best = lim, at = double(d);
+    }
+    block_[2 * b] = best, block_[2 * b + 1] = at;
+  }
+  double stable = std::numeric_limits<double>::infinity();
+  for (std::size_t b = 0; b < nb; ++b)
+    if (block_[2 * b] < stable) stable = block_[2 * b];
+  std::uint32_t n = spec_.substeps;
+  if (n == 0) {
+    const double want = std::isfinite(stable) ? std::ceil(dt / (spec_.substep_safety * stable)) : 1;
+    if (!(want <= double(spec_.max_substeps))) {
+      std::size_t d = 0;
+      for (std::size_t b = 0; b < nb; ++b)
+        if (block_[2 * b] == stable) {
+          d = std::size_t(block_[2 * b + 1]);
+          break;
+        }
+      throw InstabilityError(
+          "fluid: at step " + std::to_string(sim.steps()) + " (t = " + g(sim.time()) +
+          " s) the fluid would need " + g(want) + " sub-steps, more than max_substeps " +
+          std::to_string(spec_.max_substeps) + ": domain " + std::to_string(d) + " (V " + g(V_[d]) +
+          " m^3) has a stable fluid step of " + g(stable) + " s against the time step " + g(dt) +
+          " s; an aperture opened too far (lower aperture.e_max) or the viscosity is too low");
+    }
+    n = std::max(1u, std::uint32_t(want));
+  } else if (dt / n > stable) {
+    ++sub_.over_limit;
+  }
+  sub_.stable_step = stable;
+  sub_.stable_step_min = std::min(sub_.stable_step_min, stable);
+  sub_.last = n;
+  sub_.max = std::max(sub_.max, n);
+  sub_.total += n;
+
+  const double h = dt / n, K = K_, Qh = spec_.injection_rate * h;
+  const bool floor = spec_.floor_at_zero, any_held = any_held_;
+  const auto bore = bore_ >= 0 ? std::size_t(bore_) : nd;
+  for (std::uint32_t s = 0; s < n; ++s) {
+    const double* p = p_.data();
+    double* pn = p_next_.data();
+#pragma omp parallel for schedule(static) if (nd > 4096)
+    for (std::size_t d = 0; d < nd; ++d) {
+      double in = 0;
+      for (std::uint32_t t = nb_first_[d]; t < nb_first_[d + 1]; ++t)
+        in += C_[nb_pipe_[t]] * (p[nb_dom_[t]] - p[d]);
+      if (any_held && held_[d]) {
+        drained_dom_[d] += in * h;
+        pn[d] = p[d];
+        continue;
+      }
+      double vol = in * h - dV_[d] / n; // Eq. III.4: sum q dt - dV_d
+      if (d == bore) vol += Qh;
+      double next = p[d] + K / V_[d] * vol;
+      if (floor && next < 0) {
+        floor_dom_[d] -= next * V_[d] / K;
+        next = 0;
+      }
+      pn[d] = next;
+    }
+    p_.swap(p_next_);
+  }
+
+  // Balance and the instability check (the first bad domain, in index order).
+#pragma omp parallel for schedule(static) if (nb > 1)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double stored = 0, fl = 0, dr = 0, bad = -1;
+    for (std::size_t d = b * kBlock; d < std::min(nd, (b + 1) * kBlock); ++d) {
+      if (!held_[d]) stored += V_[d] * (p_[d] - p_begin_[d]) / K + dV_[d];
+      fl += floor_dom_[d], dr += drained_dom_[d];
+      floor_dom_[d] = drained_dom_[d] = 0;
+      if (!(std::abs(p_[d]) <= max_p_) && bad < 0) bad = double(d);
+    }
+    block_[4 * b] = stored, block_[4 * b + 1] = fl, block_[4 * b + 2] = dr, block_[4 * b + 3] = bad;
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    bal_.stored += block_[4 * b];
+    bal_.floor_created += block_[4 * b + 1];
+    bal_.drained += block_[4 * b + 2];
+  }
+  bal_.injected += spec_.injection_rate * dt;
+  for (std::size_t b = 0; b < nb; ++b)
+    if (block_[4 * b + 3] >= 0) fail_unstable(sim, std::size_t(block_[4 * b + 3]), n, dt);
+}
+
+// 4. Forces: domain d pushes a boundary grain with p_d x the chord between the grain's two
+// contact points on the face, along the chord's normal (the exact resultant of a uniform pressure
+// on the exposed arc, through the centre: no torque). Gathered per particle in a fixed order.
+void FluidNetwork::apply_forces(Simulation& sim) {
+  Particles& P = sim.particles();
+  const std::size_t n = P.size();
+#pragma omp parallel for schedule(static) if (n > 4096)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f{};
+    const double r = P.radius[i];
+    for (std::uint32_t s = pc_first_[i]; s < pc_first_[i + 1]; ++s) {
+      const std::uint32_t c = pc_corner_[s];
+      const double p = p_[std::size_t(corner_dom_[c])];
+      const std::uint32_t hin = corner_in_[c], hout = corner_out_[c];
+      // a = u(i -> previous corner) - u(i -> next corner); the arc runs from the second to the
+      // first counter-clockwise, its resultant is p r (-a_y, a_x).
+      const double sin_ = hin & 1 ? 1.0 : -1.0, sout = hout & 1 ? -1.0 : 1.0;
+      const double ax = sin_ * ux_[hin >> 1] - sout * ux_[hout >> 1];
+      const double ay = sin_ * uy_[hin >> 1] - sout * uy_[hout >> 1];
+      f.x -= p * r * ay;
+      f.y += p * r * ax;
+    }
+    force_[i] = f;
+    P.force[i] += f;
+  }
+}
+
+void FluidNetwork::stage(Simulation& sim) {
+  update_geometry(sim);
+  std::copy(p_.begin(), p_.end(), p_begin_.begin()); // the step's balance counts the exchanges
+  exchange_at_breakage(sim);
+  advance_pressures(sim, sim.dt());
+  apply_forces(sim);
+  std::copy(V_.begin(), V_.end(), V_prev_.begin());
+  ++sub_.steps;
+  if (bore_ >= 0 && p_[std::size_t(bore_)] > peak_) {
+    peak_ = p_[std::size_t(bore_)];
+    peak_time_ = sim.time();
+  }
+}
+
+void FluidNetwork::fail_unstable(const Simulation& sim, std::size_t d, std::uint32_t n,
+                                 double dt) const {
+  const auto& P = sim.particles();
+  Vec3 c{};
+  const std::uint32_t c0 = corner_first_[d], c1 = corner_first_[d + 1];
+  for (std::uint32_t k = c0; k < c1; ++k)
+    c += P.pos[corner_v_[k]];
+  c = c / double(c1 - c0);
+  std::size_t widest = 0;
+  for (std::size_t k = 0; k < e_.size(); ++k)
+    if (e_[k] > e_[widest]) widest = k;
+  std::ostringstream o;
+  o << "fluid: unstable pressure at step " << sim.steps() << " (t = " << g(sim.time())
+    << " s): domain " << d << (std::int32_t(d) == bore_ ? " (the bore)" : "") << " near (" << g(c.x)
+    << ", " << g(c.y) << ") m, volume " << g(V_[d]) << " m^3, reached " << g(p_[d]) << " Pa (limit "
+    << g(max_p_) << " Pa); fluid step " << g(dt / n) << " s x " << n
+    << " sub-steps against the stable fluid step " << g(sub_.stable_step) << " s; widest aperture "
+    << g(e_.empty() ? 0.0 : e_[widest]) << " m (particles " << (e_.empty() ? 0 : P.id[pi_[widest]])
+    << "-" << (e_.empty() ? 0 : P.id[pj_[widest]]) << "). "
+    << (spec_.substeps > 0 ? "A fixed sub-step count above the stable limit grows the "
+                             "checkerboard mode: let the fluid sub-step (substeps = 0)"
+                           : "Lower max_pressure's cause: the injection into a sealed bore, or "
+                             "an aperture law far too closed");
+  throw InstabilityError(o.str());
+}
+
+double FluidNetwork::flow_rate(std::size_t k) const {
+  if (!pipe_flows(k)) return 0;
+  return C_[k] * (p_[std::size_t(dom_a_[k])] - p_[std::size_t(dom_b_[k])]);
+}
+
+double FluidNetwork::permeability_iii12() const {
+  double s = 0, v = 0;
+  for (std::size_t k = 0; k < pi_.size(); ++k)
+    if (pipe_flows(k)) s += length_[k] * e_[k] * e_[k] * e_[k];
+  for (double x : area_)
+    v += x;
+  return v > 0 ? s / (12.0 * v) : 0.0;
+}
+
+void FluidNetwork::set_injection_rate(double q) {
+  if (!(std::isfinite(q) && q >= 0))
+    throw FluidSpecError("injection_rate",
+                         "expected an injection rate >= 0 m^3/s per metre, got " + g(q));
+  if (q > 0 && bore_ < 0)
+    throw FluidSpecError("injection_rate", "an injection rate > 0 needs a bore");
+  spec_.injection_rate = q;
+}
+
+void FluidNetwork::set_pressure(std::size_t d, double p) {
+  if (d >= p_.size()) throw SceneError("fluid: set_pressure: no domain " + std::to_string(d));
+  if (!(std::isfinite(p) && p >= 0))
+    throw SceneError("fluid: set_pressure: expected a pressure >= 0 Pa, got " + g(p));
+  p_[d] = p;
+  if (std::int32_t(d) == bore_) peak_ = std::max(peak_, p);
+}
+
+void FluidNetwork::hold_pressure(std::size_t d, double p) {
+  set_pressure(d, p);
+  held_[d] = 1;
+  any_held_ = true;
+}
+
+void FluidNetwork::release_pressure(std::size_t d) {
+  if (d >= p_.size()) throw SceneError("fluid: release_pressure: no domain " + std::to_string(d));
+  held_[d] = 0;
+  any_held_ = std::find(held_.begin(), held_.end(), 1) != held_.end();
+}
+
+} // namespace rl
