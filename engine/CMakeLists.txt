@@ -18,6 +18,7 @@ add_library(rocklab_engine STATIC
   record/history.cpp
   record/vtu_writer.cpp
   record/crack_writer.cpp
+  record/fluid_writer.cpp
   fluid/fluid_spec.cpp
   fluid/planar_graph.cpp
   fluid/network_build.cpp

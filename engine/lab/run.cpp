@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "core/simulation.hpp"
 #include "record/crack_writer.hpp"
+#include "record/fluid_writer.hpp"
 #include "record/history.hpp"
 #include "record/vtu_writer.hpp"
 
@@ -45,10 +46,11 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
   if (hist_every) history.emplace((fs::path(opt.out_dir) / "history.csv").string(), sim, raw);
   std::optional<CrackWriter> cracks;
   if (!sim.bonds().i.empty()) cracks.emplace((fs::path(opt.out_dir) / "cracks.csv").string());
-  std::optional<PvdWriter> pvd;
+  std::optional<PvdWriter> pvd, fluid_pvd;
   if (snap_every) {
     fs::create_directories(fs::path(opt.out_dir) / "snapshots");
     pvd.emplace((fs::path(opt.out_dir) / "particles.pvd").string());
+    if (sim.fluid()) fluid_pvd.emplace((fs::path(opt.out_dir) / "fluid.pvd").string());
   }
   auto snapshot = [&] {
     char name[64];
@@ -59,6 +61,12 @@ RunOutcome run(Simulation& sim, std::vector<std::unique_ptr<Probe>>& probes,
       char cname[64];
       std::snprintf(cname, sizeof cname, "snapshots/contacts_%06zu.vtp", out.snapshots);
       write_contacts_vtp((fs::path(opt.out_dir) / cname).string(), sim);
+    }
+    if (fluid_pvd) { // 2D hydraulic runs: the fluid network beside each particle snapshot
+      char fname[64];
+      std::snprintf(fname, sizeof fname, "snapshots/fluid_%06zu.vtp", out.snapshots);
+      write_fluid_vtp((fs::path(opt.out_dir) / fname).string(), sim);
+      fluid_pvd->add(sim.time(), fname);
     }
     pvd->add(sim.time(), name);
     if (opt.on_snapshot) opt.on_snapshot(path, out.snapshots);
@@ -178,7 +186,7 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
   const auto& T = sim.stage_times();
   s["stage_seconds"] = {{"search", T.search}, {"contacts", T.contacts},   {"bonds", T.bonds},
                         {"walls", T.walls},   {"integrate", T.integrate}, {"clumps", T.clumps},
-                        {"meshes", T.meshes}, {"deactivation", T.sleep}};
+                        {"meshes", T.meshes}, {"deactivation", T.sleep},  {"fluid", T.fluid}};
   s["outputs"] = {{"snapshots", o.snapshots}, {"history_rows", o.history_rows}};
   if (!sim.ledger_on()) {
     s["energy"] = nullptr; // the run kept no ledger ([output] energy = false)
@@ -202,6 +210,10 @@ nlohmann::json summary(const Simulation& sim, const std::vector<std::unique_ptr<
     r[p->name()] = p->results(sim);
   s["results"] = r;
   s["walls"] = walls_json(sim);
+  if (sim.fluid()) {
+    s["fluid"] = fluid_json(sim);
+    if (auto b = borehole_json(sim); !b.is_null()) s["borehole"] = b;
+  }
   return s;
 }
 

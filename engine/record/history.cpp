@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/simulation.hpp"
+#include "fluid/fluid_network.hpp"
 #include "lab/probe.hpp"
 
 #include <cerrno>
@@ -28,6 +29,11 @@ HistoryWriter::HistoryWriter(const std::string& path, const Simulation& sim,
     for (const char* q :
          {"_fx", "_fy", "_fz", "_normal_force", "_stress", "_x", "_y", "_z", "_radius"})
       columns_.push_back("wall_" + w.name + q);
+  }
+  if (const FluidNetwork* f = sim.fluid()) { // 2D hydraulic runs (docs/OUTPUTS.md)
+    if (f->bore_domain() >= 0) columns_.push_back("injection_pressure");
+    columns_.insert(columns_.end(), {"injected_volume", "fluid_stored_volume", "fluid_mass_error",
+                                     "fluid_substeps"});
   }
   for (auto* p : probes_)
     p->columns(columns_);
@@ -61,6 +67,12 @@ void HistoryWriter::write(const Simulation& sim) {
   for (const auto& w : sim.walls()) {
     row_.insert(row_.end(), {w.force.x, w.force.y, w.force.z, w.normal_force, w.stress(), w.point.x,
                              w.point.y, w.point.z, w.radius});
+  }
+  if (const FluidNetwork* f = sim.fluid()) {
+    if (f->bore_domain() >= 0) row_.push_back(f->bore_pressure());
+    const FluidBalance& b = f->balance();
+    row_.insert(row_.end(),
+                {b.injected, b.stored, b.mass_error(), double(f->substep_stats().last)});
   }
   for (auto* p : probes_)
     p->values(sim, row_);

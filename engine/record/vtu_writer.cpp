@@ -1,6 +1,7 @@
 #include "record/vtu_writer.hpp"
 
 #include "core/simulation.hpp"
+#include "record/vtk_xml.hpp"
 
 #include <cerrno>
 #include <cstdint>
@@ -11,58 +12,10 @@
 
 namespace rl {
 
-namespace {
-
-// Collects data arrays for one VTK XML file: the XML references each by its offset into the
-// raw appended block (UInt64 byte count, then the bytes).
-class Appended {
-public:
-  template <class T>
-  std::string array(const char* type, const std::string& name, int comps, const std::vector<T>& v) {
-    std::ostringstream x;
-    // NumberOfTuples is required for field data (VTK's reader ignores a TIME array without it).
-    x << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
-      << "\" NumberOfTuples=\"" << v.size() / std::size_t(comps) << "\" format=\"appended\" offset=\""
-      << blob_.size() << "\"/>\n";
-    const std::uint64_t n = v.size() * sizeof(T);
-    blob_.append(reinterpret_cast<const char*>(&n), sizeof n);
-    blob_.append(reinterpret_cast<const char*>(v.data()), n);
-    return x.str();
-  }
-  const std::string& blob() const { return blob_; }
-
-private:
-  std::string blob_;
-};
-
-std::vector<double> flat(const std::vector<Vec3>& v) {
-  std::vector<double> out;
-  out.reserve(3 * v.size());
-  for (const auto& a : v)
-    out.insert(out.end(), {a.x, a.y, a.z});
-  return out;
-}
-
-void write_file(const std::string& path, const std::string& xml_head, const std::string& xml_tail,
-                const Appended& data) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  f << xml_head << "<AppendedData encoding=\"raw\">\n_";
-  f.write(data.blob().data(), std::streamsize(data.blob().size()));
-  f << "\n</AppendedData>\n" << xml_tail;
-  if (!f) throw std::runtime_error("write failed: " + path);
-}
-
-const char* kHeader = "<?xml version=\"1.0\"?>\n<VTKFile type=\"%s\" version=\"1.0\" "
-                      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
-
-std::string header(const char* type) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, kHeader, type);
-  return buf;
-}
-
-} // namespace
+using vtk_xml::Appended;
+using vtk_xml::flat;
+using vtk_xml::header;
+using vtk_xml::write_file;
 
 void write_particles_vtu(const std::string& path, const Simulation& sim) {
   const auto& P = sim.particles();

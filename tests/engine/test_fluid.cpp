@@ -7,10 +7,13 @@
 
 #include "fluid/aperture.hpp"
 #include "fluid/fluid_network.hpp"
+#include "lab/run.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 using namespace rl;
@@ -509,4 +512,52 @@ TEST(FluidNetwork, BadInputIsRefusedNamingTheField) {
   for (int i = 0; i < 4; ++i)
     s3.particles.add({i * kS, 0, 0}, 0.5 * kS, 2650, 0, 3, {}, {}, kFixed);
   refused(rigid_spec(), "dimension", Simulation(std::move(s3)));
+}
+
+TEST(FluidNetwork, RunWritesFluidSnapshotsHistoryAndSummary) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "rocklab_fluid_run";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Simulation sim =
+      lattice(9, 9, kS, 1e-4, [](int i, int j) { return i >= 3 && i <= 5 && j >= 3 && j <= 5; });
+  FluidSpec f = rigid_spec(0);
+  f.bore = Bore{{4 * kS, 4 * kS, 0}, 1.5 * kS};
+  f.injection_rate = 1e-7;
+  sim.start_fluid(f);
+  std::vector<std::unique_ptr<Probe>> probes;
+  RunOptions o;
+  o.max_steps = 20;
+  o.history_interval = 5e-4;
+  o.snapshot_interval = 1e-3;
+  o.out_dir = dir.string();
+  const RunOutcome out = run(sim, probes, o);
+  EXPECT_EQ(out.status, "completed");
+  EXPECT_EQ(out.snapshots, 3u);
+  const FluidNetwork& net = *sim.fluid();
+  for (const char* name : {"snapshots/fluid_000000.vtp", "snapshots/fluid_000002.vtp", "fluid.pvd"})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  std::ifstream vtp(dir / "snapshots/fluid_000002.vtp", std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(vtp)), {});
+  EXPECT_NE(text.find("NumberOfLines=\"" + std::to_string(net.pipes()) + "\""), std::string::npos);
+  EXPECT_NE(text.find("NumberOfPolys=\"" + std::to_string(net.domains()) + "\""),
+            std::string::npos);
+  for (const char* a : {"Name=\"pressure\"", "Name=\"volume\"", "Name=\"aperture\"",
+                        "Name=\"flow_rate\"", "Name=\"TIME\""})
+    EXPECT_NE(text.find(a), std::string::npos) << a;
+  std::ifstream hist(dir / "history.csv");
+  std::string header;
+  std::getline(hist, header);
+  for (const char* c : {"injection_pressure", "injected_volume", "fluid_stored_volume",
+                        "fluid_mass_error", "fluid_substeps"})
+    EXPECT_NE(header.find(c), std::string::npos) << c;
+  const nlohmann::json s = summary(sim, probes, out);
+  EXPECT_EQ(s["fluid"]["domains"], net.domains());
+  EXPECT_NEAR(s["fluid"]["balance"]["injected_volume"].get<double>(), 20 * 1e-4 * 1e-7, 1e-20);
+  EXPECT_NEAR(s["fluid"]["bore"]["peak_pressure"].get<double>(), net.peak_bore_pressure(), 0);
+  EXPECT_EQ(s["borehole"]["radius"].get<double>(), 1.5 * kS);
+  EXPECT_EQ(s["fluid"]["volume_reading"], "polygon");
+  EXPECT_EQ(s["fluid"]["breakage_exchange"], "III.5");
+  EXPECT_TRUE(s["stage_seconds"].contains("fluid"));
+  fs::remove_all(dir);
 }
