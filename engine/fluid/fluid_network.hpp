@@ -157,24 +157,28 @@ private:
   std::vector<std::int32_t> bond_, contact_; // bond index or -1; contact-list slot or -1
   std::vector<std::int32_t> dom_a_, dom_b_;
   std::vector<double> alpha_eff_, inv_kn_, cap_, inv_12muL_, length_;
-  std::vector<double> ux_, uy_, gap_, e_, C_; // per step
-  std::vector<std::uint64_t> key_;            // (i << 32 | j), sorted: pipe lookup
+  std::vector<double> ux_, uy_, e_, C_; // per step: unit vector i -> j, aperture, conductance
+  std::vector<double> cross_;           // per step: (x_i - o) x (x_j - o), the shoelace term
+  std::vector<double> fx_, fy_;         // per step: the pipe's pressure jump x its left normal
+  Vec3 origin_;                         // o: the shoelace's origin, centre of the assembly
+  std::vector<std::uint64_t> key_;      // (i << 32 | j), sorted: pipe lookup
   std::size_t flow_pipes_ = 0;
 
   // Domains: corners (CSR), each at a particle, with its incoming and outgoing half-edges
   // (2k: i -> j of pipe k, 2k + 1: j -> i).
   std::vector<std::uint32_t> corner_first_, corner_v_, corner_in_, corner_out_;
-  std::vector<std::int32_t> corner_dom_;
   std::vector<std::uint32_t> nb_first_, nb_pipe_,
       nb_dom_; // per domain: flowing pipes, the other side
   std::vector<double> p_, p_next_, p_begin_, V_, V_prev_, dV_, floor_dom_, drained_dom_;
-  std::vector<double> area_; // polygon area per domain (= V_ with VolumeReading::Polygon)
+  std::vector<double> area_;  // polygon area per domain (= V_ with VolumeReading::Polygon)
+  std::vector<double> limit_; // stable fluid step per domain, s (inf: no flow or held)
   std::vector<std::uint8_t> held_;
   bool any_held_ = false;
   std::int32_t bore_ = -1;
 
-  // Per particle: the corners it has in active domains (force gather), its last fluid force.
-  std::vector<std::uint32_t> pc_first_, pc_corner_;
+  // Per particle: its pipes with a domain on at least one side (force gather), its last fluid
+  // force.
+  std::vector<std::uint32_t> pp_first_, pp_pipe_;
   std::vector<Vec3> force_;
 
   // Crack -> pipe: particle index by id.

@@ -33,7 +33,8 @@ std::string g(double v) {
 
 } // namespace
 
-// 1. Pipe geometry and apertures from this step's forces; domain volumes and their change.
+// 1. Pipe geometry and apertures from this step's forces; domain volumes, their change and the
+// stable fluid step. Raw pointers: the compiler keeps the bases in registers.
 void FluidNetwork::update_geometry(const Simulation& sim) {
   if (sim.rebuilds() != rebuilds_seen_) resolve_contacts(sim);
   const auto& P = sim.particles();
@@ -41,64 +42,86 @@ void FluidNetwork::update_geometry(const Simulation& sim) {
   const ContactList& C = sim.contacts();
   const ApertureLaw& law = spec_.aperture;
   const std::size_t ne = pi_.size();
+  const double ox = origin_.x, oy = origin_.y;
+  const Vec3* pos = P.pos.data();
+  const double* rad = P.radius.data();
+  const Vec3* bforce = B.force.data();
+  const std::uint8_t* intact = B.intact.data();
+  const double* cfn = C.fn.data();
+  const std::uint8_t* touching = C.touching.data();
+  const std::uint32_t *pi = pi_.data(), *pj = pj_.data();
+  const std::int32_t *bond = bond_.data(), *contact = contact_.data();
+  const double *alpha = alpha_eff_.data(), *inv_kn = inv_kn_.data(), *cap = cap_.data();
+  const double* inv_12muL = inv_12muL_.data();
+  double *ux = ux_.data(), *uy = uy_.data(), *cross = cross_.data(), *ap = e_.data();
+  double* cond = C_.data();
 #pragma omp parallel for schedule(static) if (ne > 8192)
   for (std::size_t k = 0; k < ne; ++k) {
-    const std::uint32_t i = pi_[k], j = pj_[k];
-    const double dx = P.pos[j].x - P.pos[i].x, dy = P.pos[j].y - P.pos[i].y;
+    const Vec3 a = pos[pi[k]], b = pos[pj[k]];
+    const double dx = b.x - a.x, dy = b.y - a.y;
     const double dist = std::sqrt(dx * dx + dy * dy), inv = dist > 0 ? 1.0 / dist : 0.0;
-    ux_[k] = dx * inv, uy_[k] = dy * inv;
-    const double gap = dist - P.radius[i] - P.radius[j];
-    gap_[k] = gap;
+    const double nx = dx * inv, ny = dy * inv;
+    ux[k] = nx, uy[k] = ny;
+    // Shoelace term about the assembly's centre: |x - o| ~ the specimen, so the area of a domain
+    // (~ R^2) keeps ~14 digits.
+    cross[k] = (a.x - ox) * (b.y - oy) - (a.y - oy) * (b.x - ox);
     // Normal force, compression positive, and the opening beyond force-free in tension.
-    double fn = 0, opening = std::max(gap, 0.0);
-    if (bond_[k] >= 0) {
-      const auto q = std::size_t(bond_[k]);
-      fn = B.state[q].fn;
-      if (B.intact[q] && fn <= 0) opening = -fn * inv_kn_[k]; // bonded across a gap: not the gap
-    } else if (contact_[k] >= 0 && C.touching[std::size_t(contact_[k])]) {
-      fn = C.fn[std::size_t(contact_[k])];
+    double fn = 0, opening = dist - rad[pi[k]] - rad[pj[k]];
+    if (bond[k] >= 0) {
+      const auto q = std::size_t(bond[k]);
+      fn = bforce[q].x * nx + bforce[q].y * ny;            // on j along i -> j: compression > 0
+      if (intact[q] && fn <= 0) opening = -fn * inv_kn[k]; // bonded across a gap: not the gap
+    } else if (contact[k] >= 0 && touching[contact[k]]) {
+      fn = cfn[contact[k]];
     }
-    const double e = hydraulic_aperture(law, alpha_eff_[k], fn, opening, cap_[k]); // III.11
-    e_[k] = e;
-    C_[k] = e * e * e * inv_12muL_[k]; // III.3: q = C dp
+    const double e = hydraulic_aperture(law, alpha[k], fn, opening, cap[k]); // III.11
+    ap[k] = e;
+    cond[k] = e * e * e * inv_12muL[k]; // III.3: q = C dp
   }
   const std::size_t nd = p_.size();
   const bool pore = spec_.volume == VolumeReading::Pore;
-  auto dir = [&](std::uint32_t h, double& x, double& y) { // unit vector of half-edge h
-    const double s = h & 1 ? -1.0 : 1.0;
-    x = s * ux_[h >> 1], y = s * uy_[h >> 1];
-  };
+  const std::uint32_t *cfirst = corner_first_.data(), *cin = corner_in_.data();
+  const std::uint32_t *cout = corner_out_.data(), *cv = corner_v_.data();
+  const std::uint32_t *nbf = nb_first_.data(), *nbp = nb_pipe_.data();
+  const std::uint8_t* held = held_.data();
+  double *V = V_.data(), *Vprev = V_prev_.data(), *dV = dV_.data(), *area = area_.data();
+  double* lim = limit_.data();
+  const double K = K_, inf = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) if (nd > 4096)
   for (std::size_t d = 0; d < nd; ++d) {
-    const std::uint32_t c0 = corner_first_[d], c1 = corner_first_[d + 1];
-    const Vec3 o = P.pos[corner_v_[c0]]; // shoelace about a local origin: no cancellation
-    double area2 = 0;
+    const std::uint32_t c0 = cfirst[d], c1 = cfirst[d + 1];
+    double area2 = 0; // the shoelace over the half-edges entering the corners
     for (std::uint32_t c = c0; c < c1; ++c) {
-      const Vec3 a = P.pos[corner_v_[c]], b = P.pos[corner_v_[c + 1 < c1 ? c + 1 : c0]];
-      area2 += (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+      const std::uint32_t h = cin[c];
+      area2 += h & 1 ? -cross[h >> 1] : cross[h >> 1];
     }
     double v = 0.5 * area2; // x 1 m of thickness
-    area_[d] = v;
+    area[d] = v;
     if (pore) {
       // Minus the disc sectors inside the polygon: angle at each corner from the outgoing edge
       // counter-clockwise to the incoming one (2 pi at a dangling tip).
       double sectors = 0;
       for (std::uint32_t c = c0; c < c1; ++c) {
-        double nx, ny, px, py;
-        dir(corner_out_[c], nx, ny);
-        dir(corner_in_[c], px, py);
-        px = -px, py = -py;
-        double th = (corner_in_[c] >> 1) == (corner_out_[c] >> 1)
-                        ? 2 * std::numbers::pi
-                        : std::atan2(nx * py - ny * px, nx * px + ny * py);
+        const std::uint32_t ho = cout[c], hi = cin[c];
+        const double so = ho & 1 ? -1.0 : 1.0, si = hi & 1 ? 1.0 : -1.0; // out; -in
+        const double nx = so * ux[ho >> 1], ny = so * uy[ho >> 1];
+        const double px = si * ux[hi >> 1], py = si * uy[hi >> 1];
+        double th = (hi >> 1) == (ho >> 1) ? 2 * std::numbers::pi
+                                           : std::atan2(nx * py - ny * px, nx * px + ny * py);
         if (th <= 0) th += 2 * std::numbers::pi;
-        const double r = P.radius[corner_v_[c]];
+        const double r = rad[cv[c]];
         sectors += 0.5 * th * r * r;
       }
       v = std::max(v - sectors, 0.01 * v);
     }
-    V_[d] = v;
-    dV_[d] = v - V_prev_[d];
+    V[d] = v;
+    dV[d] = v - Vprev[d];
+    Vprev[d] = v;
+    // Stable step of the explicit update: V_d / (K_f sum_j C_j).
+    double sc = 0;
+    for (std::uint32_t t = nbf[d]; t < nbf[d + 1]; ++t)
+      sc += cond[nbp[t]];
+    lim[d] = held[d] || !(sc > 0) ? inf : v / (K * sc);
   }
 }
 
@@ -143,41 +166,32 @@ void FluidNetwork::exchange_at_breakage(const Simulation& sim) {
 void FluidNetwork::advance_pressures(const Simulation& sim, double dt) {
   const std::size_t nd = p_.size(), nb = blocks_of(nd);
   if (block_.size() < 4 * nb) block_.resize(4 * nb);
-    // Stable step: min over domains of V_d / (K_f sum_j C_j); exact for a bipartite regular
-    // network, a sufficient bound (Gershgorin) for any other.
+  double* blk = block_.data();
+  // Stable step: min over domains of V_d / (K_f sum_j C_j); exact for a bipartite regular
+  // network, a sufficient bound (Gershgorin) for any other.
+  const double* lim = limit_.data();
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
     double best = std::numeric_limits<double>::infinity(), at = -1;
-    for (std::size_t d = b * kBlock; d < std::min(nd, (b + 1) * kBlock); ++d) {
-      if (held_[d]) continue;
-      double s = 0;
-      for (std::uint32_t t = nb_first_[d]; t < nb_first_[d + 1]; ++t)
-        s += C_[nb_pipe_[t]];
-      const double lim = s > 0 ? V_[d] / (K_ * s) : std::numeric_limits<double>::infinity();
-      if (lim < best) best = lim, at = double(d);
-    }
-    block_[2 * b] = best, block_[2 * b + 1] = at;
+    for (std::size_t d = b * kBlock; d < std::min(nd, (b + 1) * kBlock); ++d)
+      if (lim[d] < best) best = lim[d], at = double(d);
+    blk[2 * b] = best, blk[2 * b + 1] = at;
   }
   double stable = std::numeric_limits<double>::infinity();
+  std::size_t at = 0;
   for (std::size_t b = 0; b < nb; ++b)
-    if (block_[2 * b] < stable) stable = block_[2 * b];
+    if (blk[2 * b] < stable) stable = blk[2 * b], at = std::size_t(blk[2 * b + 1]);
   std::uint32_t n = spec_.substeps;
   if (n == 0) {
     const double want = std::isfinite(stable) ? std::ceil(dt / (spec_.substep_safety * stable)) : 1;
-    if (!(want <= double(spec_.max_substeps))) {
-      std::size_t d = 0;
-      for (std::size_t b = 0; b < nb; ++b)
-        if (block_[2 * b] == stable) {
-          d = std::size_t(block_[2 * b + 1]);
-          break;
-        }
+    if (!(want <= double(spec_.max_substeps)))
       throw InstabilityError(
           "fluid: at step " + std::to_string(sim.steps()) + " (t = " + g(sim.time()) +
           " s) the fluid would need " + g(want) + " sub-steps, more than max_substeps " +
-          std::to_string(spec_.max_substeps) + ": domain " + std::to_string(d) + " (V " + g(V_[d]) +
-          " m^3) has a stable fluid step of " + g(stable) + " s against the time step " + g(dt) +
+          std::to_string(spec_.max_substeps) + ": domain " + std::to_string(at) + " (V " +
+          g(V_[at]) + " m^3) has a stable fluid step of " + g(stable) +
+          " s against the time step " + g(dt) +
           " s; an aperture opened too far (lower aperture.e_max) or the viscosity is too low");
-    }
     n = std::max(1u, std::uint32_t(want));
   } else if (dt / n > stable) {
     ++sub_.over_limit;
@@ -191,24 +205,29 @@ void FluidNetwork::advance_pressures(const Simulation& sim, double dt) {
   const double h = dt / n, K = K_, Qh = spec_.injection_rate * h;
   const bool floor = spec_.floor_at_zero, any_held = any_held_;
   const auto bore = bore_ >= 0 ? std::size_t(bore_) : nd;
+  const std::uint32_t *nbf = nb_first_.data(), *nbp = nb_pipe_.data(), *nbd = nb_dom_.data();
+  const std::uint8_t* held = held_.data();
+  const double *cond = C_.data(), *V = V_.data(), *dV = dV_.data();
+  double *fl = floor_dom_.data(), *dr = drained_dom_.data();
+  const double inv_n = 1.0 / n;
   for (std::uint32_t s = 0; s < n; ++s) {
     const double* p = p_.data();
     double* pn = p_next_.data();
 #pragma omp parallel for schedule(static) if (nd > 4096)
     for (std::size_t d = 0; d < nd; ++d) {
       double in = 0;
-      for (std::uint32_t t = nb_first_[d]; t < nb_first_[d + 1]; ++t)
-        in += C_[nb_pipe_[t]] * (p[nb_dom_[t]] - p[d]);
-      if (any_held && held_[d]) {
-        drained_dom_[d] += in * h;
+      for (std::uint32_t t = nbf[d]; t < nbf[d + 1]; ++t)
+        in += cond[nbp[t]] * (p[nbd[t]] - p[d]);
+      if (any_held && held[d]) {
+        dr[d] += in * h;
         pn[d] = p[d];
         continue;
       }
-      double vol = in * h - dV_[d] / n; // Eq. III.4: sum q dt - dV_d
+      double vol = in * h - dV[d] * inv_n; // Eq. III.4: sum q dt - dV_d
       if (d == bore) vol += Qh;
-      double next = p[d] + K / V_[d] * vol;
+      double next = p[d] + K / V[d] * vol;
       if (floor && next < 0) {
-        floor_dom_[d] -= next * V_[d] / K;
+        fl[d] -= next * V[d] / K;
         next = 0;
       }
       pn[d] = next;
@@ -217,51 +236,58 @@ void FluidNetwork::advance_pressures(const Simulation& sim, double dt) {
   }
 
   // Balance and the instability check (the first bad domain, in index order).
+  const double *p = p_.data(), *p0 = p_begin_.data(), max_p = max_p_;
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
-    double stored = 0, fl = 0, dr = 0, bad = -1;
+    double stored = 0, f = 0, r = 0, bad = -1;
     for (std::size_t d = b * kBlock; d < std::min(nd, (b + 1) * kBlock); ++d) {
-      if (!held_[d]) stored += V_[d] * (p_[d] - p_begin_[d]) / K + dV_[d];
-      fl += floor_dom_[d], dr += drained_dom_[d];
-      floor_dom_[d] = drained_dom_[d] = 0;
-      if (!(std::abs(p_[d]) <= max_p_) && bad < 0) bad = double(d);
+      if (!held[d]) stored += V[d] * (p[d] - p0[d]) / K + dV[d];
+      f += fl[d], r += dr[d];
+      fl[d] = dr[d] = 0;
+      if (!(std::abs(p[d]) <= max_p) && bad < 0) bad = double(d);
     }
-    block_[4 * b] = stored, block_[4 * b + 1] = fl, block_[4 * b + 2] = dr, block_[4 * b + 3] = bad;
+    blk[4 * b] = stored, blk[4 * b + 1] = f, blk[4 * b + 2] = r, blk[4 * b + 3] = bad;
   }
   for (std::size_t b = 0; b < nb; ++b) {
-    bal_.stored += block_[4 * b];
-    bal_.floor_created += block_[4 * b + 1];
-    bal_.drained += block_[4 * b + 2];
+    bal_.stored += blk[4 * b];
+    bal_.floor_created += blk[4 * b + 1];
+    bal_.drained += blk[4 * b + 2];
   }
   bal_.injected += spec_.injection_rate * dt;
   for (std::size_t b = 0; b < nb; ++b)
-    if (block_[4 * b + 3] >= 0) fail_unstable(sim, std::size_t(block_[4 * b + 3]), n, dt);
+    if (blk[4 * b + 3] >= 0) fail_unstable(sim, std::size_t(blk[4 * b + 3]), n, dt);
 }
 
-// 4. Forces: domain d pushes a boundary grain with p_d x the chord between the grain's two
-// contact points on the face, along the chord's normal (the exact resultant of a uniform pressure
-// on the exposed arc, through the centre: no torque). Gathered per particle in a fixed order.
+// 4. Forces. Domain d pushes each boundary grain with p_d x the chord between the grain's two
+// contact points on the face, along the chord's normal: the exact resultant of a uniform pressure
+// on the exposed arc, through the centre (no torque). Summed over the faces around a grain, each
+// of its pipes k contributes r (p_b - p_a) n_k, n_k = the left normal of i -> j (the two faces'
+// chords share the contact point towards the pipe's other end), the same for both ends: one
+// jump per pipe, then a gather per particle in a fixed order. A dropped face has p = 0.
 void FluidNetwork::apply_forces(Simulation& sim) {
+  const std::size_t ne = pi_.size();
+  const double *p = p_.data(), *ux = ux_.data(), *uy = uy_.data();
+  const std::int32_t *da = dom_a_.data(), *db = dom_b_.data();
+  double *fxk = fx_.data(), *fyk = fy_.data();
+#pragma omp parallel for schedule(static) if (ne > 8192)
+  for (std::size_t k = 0; k < ne; ++k) {
+    const std::int32_t a = da[k], b = db[k];
+    const double jump = (b >= 0 ? p[b] : 0.0) - (a >= 0 ? p[a] : 0.0);
+    fxk[k] = -jump * uy[k], fyk[k] = jump * ux[k];
+  }
   Particles& P = sim.particles();
   const std::size_t n = P.size();
+  const std::uint32_t *ppf = pp_first_.data(), *ppp = pp_pipe_.data();
+  const double* rad = P.radius.data();
+  Vec3 *force = P.force.data(), *mine = force_.data();
 #pragma omp parallel for schedule(static) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f{};
-    const double r = P.radius[i];
-    for (std::uint32_t s = pc_first_[i]; s < pc_first_[i + 1]; ++s) {
-      const std::uint32_t c = pc_corner_[s];
-      const double p = p_[std::size_t(corner_dom_[c])];
-      const std::uint32_t hin = corner_in_[c], hout = corner_out_[c];
-      // a = u(i -> previous corner) - u(i -> next corner); the arc runs from the second to the
-      // first counter-clockwise, its resultant is p r (-a_y, a_x).
-      const double sin_ = hin & 1 ? 1.0 : -1.0, sout = hout & 1 ? -1.0 : 1.0;
-      const double ax = sin_ * ux_[hin >> 1] - sout * ux_[hout >> 1];
-      const double ay = sin_ * uy_[hin >> 1] - sout * uy_[hout >> 1];
-      f.x -= p * r * ay;
-      f.y += p * r * ax;
-    }
-    force_[i] = f;
-    P.force[i] += f;
+    double fx = 0, fy = 0;
+    for (std::uint32_t s = ppf[i]; s < ppf[i + 1]; ++s)
+      fx += fxk[ppp[s]], fy += fyk[ppp[s]];
+    const Vec3 f{fx * rad[i], fy * rad[i], 0};
+    mine[i] = f;
+    force[i] += f;
   }
 }
 
@@ -271,7 +297,6 @@ void FluidNetwork::stage(Simulation& sim) {
   exchange_at_breakage(sim);
   advance_pressures(sim, sim.dt());
   apply_forces(sim);
-  std::copy(V_.begin(), V_.end(), V_prev_.begin());
   ++sub_.steps;
   if (bore_ >= 0 && p_[std::size_t(bore_)] > peak_) {
     peak_ = p_[std::size_t(bore_)];

@@ -144,7 +144,6 @@ FluidNetwork::FluidNetwork(const Simulation& sim, FluidSpec spec) : spec_(std::m
       corner_v_.push_back(F.corner_vertex[c]);
       corner_in_.push_back(F.corner_in[c]);
       corner_out_.push_back(F.corner_out[c]);
-      corner_dom_.push_back(dom_of_face[f]);
     }
     corner_first_.push_back(std::uint32_t(corner_v_.size()));
   }
@@ -188,16 +187,18 @@ FluidNetwork::FluidNetwork(const Simulation& sim, FluidSpec spec) : spec_(std::m
     }
   }
 
-  // 7. Per particle: its corners in domains (the force gather).
-  pc_first_.assign(n + 1, 0);
-  for (std::uint32_t v : corner_v_)
-    ++pc_first_[v + 1];
-  std::partial_sum(pc_first_.begin(), pc_first_.end(), pc_first_.begin());
-  pc_corner_.resize(corner_v_.size());
+  // 7. Per particle: its pipes that border a domain (the force gather, fluid_stage.cpp).
+  pp_first_.assign(n + 1, 0);
+  auto borders = [&](std::size_t k) { return dom_a_[k] != dom_b_[k]; }; // not both dropped
+  for (std::size_t k = 0; k < ne; ++k)
+    if (borders(k)) ++pp_first_[pi_[k] + 1], ++pp_first_[pj_[k] + 1];
+  std::partial_sum(pp_first_.begin(), pp_first_.end(), pp_first_.begin());
+  pp_pipe_.resize(pp_first_.back());
   {
-    std::vector<std::uint32_t> fill(pc_first_.begin(), pc_first_.end() - 1);
-    for (std::size_t c = 0; c < corner_v_.size(); ++c)
-      pc_corner_[fill[corner_v_[c]]++] = std::uint32_t(c);
+    std::vector<std::uint32_t> fill(pp_first_.begin(), pp_first_.end() - 1);
+    for (std::size_t k = 0; k < ne; ++k)
+      if (borders(k))
+        pp_pipe_[fill[pi_[k]]++] = std::uint32_t(k), pp_pipe_[fill[pj_[k]]++] = std::uint32_t(k);
   }
   force_.assign(n, Vec3{});
 
@@ -217,11 +218,19 @@ FluidNetwork::FluidNetwork(const Simulation& sim, FluidSpec spec) : spec_(std::m
   cracks_seen_ = sim.cracks().size();
 
   // 9. State at the start.
-  ux_.resize(ne), uy_.resize(ne), gap_.resize(ne), e_.resize(ne), C_.resize(ne);
+  ux_.resize(ne), uy_.resize(ne), e_.resize(ne), C_.resize(ne), cross_.resize(ne);
+  fx_.assign(ne, 0.0), fy_.assign(ne, 0.0);
+  {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const Vec3& x : P.pos)
+      x0 = std::min(x0, x.x), x1 = std::max(x1, x.x), y0 = std::min(y0, x.y),
+      y1 = std::max(y1, x.y);
+    origin_ = {0.5 * (x0 + x1), 0.5 * (y0 + y1), 0};
+  }
   p_.assign(nd, spec_.initial_pressure);
   p_next_.resize(nd), p_begin_.resize(nd), V_.resize(nd), area_.resize(nd), V_prev_.assign(nd, 0.0);
   dV_.assign(nd, 0.0);
-  floor_dom_.assign(nd, 0.0), drained_dom_.assign(nd, 0.0);
+  floor_dom_.assign(nd, 0.0), drained_dom_.assign(nd, 0.0), limit_.assign(nd, 0.0);
   held_.assign(nd, 0);
   resolve_contacts(sim);
   update_geometry(sim);
