@@ -332,7 +332,7 @@ TEST(FluidNetwork, BoreRingForcesSumToPressureTimesPerimeter) {
   const double rho = R1 * std::cos(std::numbers::pi / N);
   EXPECT_NEAR(sum / (p * 2 * std::numbers::pi * rho), 1.0, 0.003);
   EXPECT_LT(norm(net_force), 1e-9 * p * r);
-  // Against the drilled radius (R1 - r) the polygon is larger: Sigma|F| / (p 2 pi r_b) = 1.15.
+  // Against the drilled radius (R1 - r) the polygon is larger: Sigma|F| / (p 2 pi r_b) = 1.14.
   EXPECT_NEAR(sum / (p * 2 * std::numbers::pi * rb), rho / rb * 0.9971, 0.001);
   // Uniform pressure everywhere: the lining grains are interior, no net force.
   for (std::size_t d = 0; d < net.domains(); ++d)

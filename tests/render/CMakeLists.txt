@@ -26,3 +26,15 @@ target_link_libraries(bench_render PRIVATE rocklab_render_testkit GTest::gtest_m
 add_test(NAME render_bench_extended COMMAND bench_render)
 set_tests_properties(render_bench_extended PROPERTIES
   LABELS "render;extended" ENVIRONMENT "DISPLAY=" TIMEOUT 600)
+
+# The engine's own fluid snapshots through `rocklab render --field pressure` (links the engine:
+# a test may; render/ itself never does).
+add_executable(test_render_fluid test_fluid_render.cpp ${PROJECT_SOURCE_DIR}/app/cli/cmd_render.cpp)
+target_include_directories(test_render_fluid PRIVATE ${PROJECT_SOURCE_DIR}/app
+                                                     ${PROJECT_SOURCE_DIR}/tests/engine)
+target_compile_definitions(test_render_fluid PRIVATE ROCKLAB_HAVE_RENDER=1)
+target_link_libraries(test_render_fluid PRIVATE rocklab_render_testkit rocklab_engine CLI11::CLI11
+                                                GTest::gtest_main)
+gtest_discover_tests(test_render_fluid
+  PROPERTIES LABELS render ENVIRONMENT "DISPLAY=" TIMEOUT 120
+  DISCOVERY_TIMEOUT 60)
