@@ -84,6 +84,13 @@ struct BreakageEvent {
   double created;                  // fluid volume created by the exchange, m^3
 };
 
+// The sealed pores as springs on their grains (see FluidNetwork::grain_stiffness).
+struct GrainStiffness {
+  double critical_step = 0;   // s: 1/sqrt(the bound on the largest eigenvalue); inf: no free grain
+  std::int64_t particle = -1; // the particle (id) that sets it
+  double stiffness = 0;       // N/m: the fluid's spring on it (the engine's sqrt(m/k) convention)
+};
+
 class FluidNetwork {
 public:
   // Builds the network from the simulation's current contacts and bonds (Simulation::
@@ -130,6 +137,18 @@ public:
   const FluidBalance& balance() const { return bal_; }
   const SubstepStats& substep_stats() const { return sub_; }
   const std::vector<BreakageEvent>& breakage_events() const { return events_; }
+  // Work done by the fluid forces on the grains so far, J per metre of thickness (not in the
+  // simulation's energy ledger: add it to the ledger's total to close the energy balance).
+  double work() const { return work_; }
+  // The fluid is stiff: a sealed domain answers a change of its volume with dp = -K_f dV/V_d and
+  // pushes each grain with p x its chord, a spring of (K_f/V_d) |chord|^2 that the mechanical
+  // critical step does not see. Mass-normalised, domain d adds (K_f/V_d) h h^T (h_i = |chord_i| /
+  // sqrt(m_i)); Gershgorin bounds the largest eigenvalue of the sum by max_i sum_{d at i}
+  // (K_f/V_d) h_i sum_{j in d} h_j. Fixed particles are left out. Simulation::start_fluid and
+  // every neighbour rebuild combine it with the mechanical step: 1/dt^2 = 1/dt_m^2 + 1/dt_f^2.
+  GrainStiffness grain_stiffness(const Simulation& sim) const;
+  double time_step_before_fluid() const { return dt_before_; } // the step start_fluid found, s
+
   // Eq. III.12 over the flowing pipes: k = sum(L e^3) / (12 V), V = the domains' total volume
   // (m^2). A square lattice's Darcy permeability is half of it (spec §5.4).
   double permeability_iii12() const;
@@ -192,7 +211,10 @@ private:
   FluidBalance bal_;
   SubstepStats sub_;
   std::vector<BreakageEvent> events_;
-  double peak_ = 0, peak_time_ = 0;
+  double peak_ = 0, peak_time_ = 0, work_ = 0;
+  mutable std::vector<double> row_, hsum_; // grain_stiffness scratch (rebuilds only)
+  double dt_before_ = 0;
+  friend class Simulation; // start_fluid records dt_before_
 };
 
 } // namespace rl

@@ -1,6 +1,7 @@
 #include "fluid/fluid_spec.hpp"
 
 #include "core/scene.hpp"
+#include "core/stage_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,12 +11,7 @@ namespace rl {
 
 namespace {
 
-std::string g(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
-}
+constexpr auto g = stage::fmt_g;
 
 void require(bool ok, const char* field, const std::string& what) {
   if (!ok) throw FluidSpecError(field, what);

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/simulation.hpp"
+#include "core/stage_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,22 +17,9 @@
 
 namespace rl {
 
-namespace {
-
-constexpr std::size_t kBlock = 1024; // reductions over fixed blocks, summed in block order
-
-std::size_t blocks_of(std::size_t n) {
-  return (n + kBlock - 1) / kBlock;
-}
-
-std::string g(double v) {
-  std::ostringstream o;
-  o.precision(4);
-  o << v;
-  return o.str();
-}
-
-} // namespace
+using stage::blocks_of;
+using stage::kBlock;
+constexpr auto g = stage::fmt_g;
 
 // 1. Pipe geometry and apertures from this step's forces; domain volumes, their change and the
 // stable fluid step. Raw pointers: the compiler keeps the bases in registers.
@@ -275,24 +263,83 @@ void FluidNetwork::apply_forces(Simulation& sim) {
     const double jump = (b >= 0 ? p[b] : 0.0) - (a >= 0 ? p[a] : 0.0);
     fxk[k] = -jump * uy[k], fyk[k] = jump * ux[k];
   }
+  // Per particle; the work of the forces booked on the way. Leapfrog's kinetic energy changes by
+  // F^n . (x^{n+1} - x^{n-1}) / 2 over the two half steps around t_n, so each step gets
+  // (F^{n-1} + F^n) / 2 . (x^n - x^{n-1}), x^n - x^{n-1} = v^{n-1/2} dt (the velocities between
+  // steps); fixed particles ignore forces.
   Particles& P = sim.particles();
-  const std::size_t n = P.size();
+  const std::size_t n = P.size(), nb = blocks_of(n);
+  if (block_.size() < nb) block_.resize(nb);
+  double* blk = block_.data();
   const std::uint32_t *ppf = pp_first_.data(), *ppp = pp_pipe_.data();
   const double* rad = P.radius.data();
+  const Vec3* vel = P.vel.data();
+  const std::uint8_t* flags = P.flags.data();
   Vec3 *force = P.force.data(), *mine = force_.data();
-#pragma omp parallel for schedule(static) if (n > 4096)
-  for (std::size_t i = 0; i < n; ++i) {
-    double fx = 0, fy = 0;
-    for (std::uint32_t s = ppf[i]; s < ppf[i + 1]; ++s)
-      fx += fxk[ppp[s]], fy += fyk[ppp[s]];
-    const Vec3 f{fx * rad[i], fy * rad[i], 0};
-    mine[i] = f;
-    force[i] += f;
+#pragma omp parallel for schedule(static) if (nb > 4)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double w = 0;
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+      double fx = 0, fy = 0;
+      for (std::uint32_t s = ppf[i]; s < ppf[i + 1]; ++s)
+        fx += fxk[ppp[s]], fy += fyk[ppp[s]];
+      fx *= rad[i], fy *= rad[i];
+      if (!(flags[i] & kFixedTranslation))
+        w += (mine[i].x + fx) * vel[i].x + (mine[i].y + fy) * vel[i].y;
+      mine[i] = {fx, fy, 0};
+      force[i] += mine[i];
+    }
+    blk[b] = w;
   }
+  double w = 0;
+  for (std::size_t b = 0; b < nb; ++b)
+    w += blk[b];
+  work_ += 0.5 * w * sim.dt();
+}
+
+GrainStiffness FluidNetwork::grain_stiffness(const Simulation& sim) const {
+  const auto& P = sim.particles();
+  const std::size_t nd = p_.size();
+  row_.assign(P.size(), 0.0);
+  hsum_.assign(nd, 0.0);
+  auto h_of = [&](std::uint32_t c) { // |chord| / sqrt(m) of corner c's grain, 0 if fixed
+    const std::uint32_t v = corner_v_[c], hi = corner_in_[c], ho = corner_out_[c];
+    if (P.flags[v] & kFixedTranslation) return 0.0;
+    const double si = hi & 1 ? 1.0 : -1.0, so = ho & 1 ? -1.0 : 1.0;
+    const double ax = si * ux_[hi >> 1] - so * ux_[ho >> 1];
+    const double ay = si * uy_[hi >> 1] - so * uy_[ho >> 1];
+    return P.radius[v] * std::sqrt(ax * ax + ay * ay) / std::sqrt(P.mass[v]);
+  };
+  for (std::size_t d = 0; d < nd; ++d)
+    for (std::uint32_t c = corner_first_[d]; c < corner_first_[d + 1]; ++c)
+      hsum_[d] += h_of(c);
+  for (std::size_t d = 0; d < nd; ++d)
+    for (std::uint32_t c = corner_first_[d]; c < corner_first_[d + 1]; ++c)
+      row_[corner_v_[c]] += K_ / V_[d] * h_of(c) * hsum_[d];
+  GrainStiffness g;
+  g.critical_step = std::numeric_limits<double>::infinity();
+  double lam = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (row_[i] > lam) lam = row_[i], g.particle = P.id[i], g.stiffness = row_[i] * P.mass[i];
+  if (lam > 0) g.critical_step = 1 / std::sqrt(lam);
+  return g;
 }
 
 void FluidNetwork::stage(Simulation& sim) {
+  const bool rebuilt = sim.rebuilds() != rebuilds_seen_;
   update_geometry(sim);
+  if (rebuilt) { // the geometry moved: the fluid's springs against the step, as the engine does
+    const GrainStiffness gs = grain_stiffness(sim);
+    const double m = sim.current_critical_dt(), f = gs.critical_step;
+    const double both = 1 / std::sqrt(1 / (m * m) + 1 / (f * f));
+    if (sim.dt() > both)
+      throw InstabilityError(
+          "fluid: at step " + std::to_string(sim.steps()) + " the time step " + g(sim.dt()) +
+          " s is above the critical step with the fluid's stiffness, " + g(both) +
+          " s (mechanical " + g(m) + " s, fluid " + g(f) + " s: the sealed pores push particle " +
+          std::to_string(gs.particle) + " like a spring of " + g(gs.stiffness) +
+          " N/m, K_f / V_d x chord^2): the pores shrank; lower the time step");
+  }
   std::copy(p_.begin(), p_.end(), p_begin_.begin()); // the step's balance counts the exchanges
   exchange_at_breakage(sim);
   advance_pressures(sim, sim.dt());

@@ -6,6 +6,7 @@
 #include "fluid/planar_graph.hpp"
 
 #include "core/simulation.hpp"
+#include "core/stage_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +18,7 @@ namespace rl {
 
 namespace {
 
-std::string g(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
-}
+constexpr auto g = stage::fmt_g;
 
 struct Edge {
   std::uint32_t i, j;

@@ -137,6 +137,13 @@ nlohmann::json fluid_json(const Simulation& sim) {
                    {"stable_fluid_step", finite_or_null(s.stable_step)},
                    {"stable_fluid_step_min", finite_or_null(s.stable_step_min)}};
   j["breakage_exchanges"] = net.breakage_events().size();
+  j["work_on_grains"] = net.work(); // J per metre: outside the energy ledger
+  const GrainStiffness gs = net.grain_stiffness(sim);
+  j["grain_stiffness"] = {{"critical_step", finite_or_null(gs.critical_step)},
+                          {"particle", gs.particle},
+                          {"stiffness", gs.stiffness},
+                          {"time_step_before_fluid", net.time_step_before_fluid()},
+                          {"time_step", sim.dt()}};
   return j;
 }
 

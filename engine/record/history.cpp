@@ -33,7 +33,7 @@ HistoryWriter::HistoryWriter(const std::string& path, const Simulation& sim,
   if (const FluidNetwork* f = sim.fluid()) { // 2D hydraulic runs (docs/OUTPUTS.md)
     if (f->bore_domain() >= 0) columns_.push_back("injection_pressure");
     columns_.insert(columns_.end(), {"injected_volume", "fluid_stored_volume", "fluid_mass_error",
-                                     "fluid_substeps"});
+                                     "fluid_substeps", "fluid_work"});
   }
   for (auto* p : probes_)
     p->columns(columns_);
@@ -72,7 +72,7 @@ void HistoryWriter::write(const Simulation& sim) {
     if (f->bore_domain() >= 0) row_.push_back(f->bore_pressure());
     const FluidBalance& b = f->balance();
     row_.insert(row_.end(),
-                {b.injected, b.stored, b.mass_error(), double(f->substep_stats().last)});
+                {b.injected, b.stored, b.mass_error(), double(f->substep_stats().last), f->work()});
   }
   for (auto* p : probes_)
     p->values(sim, row_);

@@ -55,14 +55,15 @@ inline void bond_pairs(Simulation& sim, const std::vector<std::pair<int, int>>& 
 // A square lattice of nx x ny fixed discs of radius s/2, spacing s, corner at the origin, bonded
 // to their four neighbours; `skip(i, j)` leaves a site empty. Particle index = j * nx + i for the
 // sites present, in order.
-template <class Skip> Simulation lattice(int nx, int ny, double s, double dt, Skip skip) {
+template <class Skip>
+Simulation lattice(int nx, int ny, double s, double dt, Skip skip, std::uint8_t flags = kFixed) {
   Scene sc = disc_scene(dt);
   std::vector<int> index(std::size_t(nx * ny), -1);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i)
       if (!skip(i, j))
         index[std::size_t(j * nx + i)] =
-            int(sc.particles.add({i * s, j * s, 0}, 0.5 * s, 2650, 0, 2, {}, {}, kFixed));
+            int(sc.particles.add({i * s, j * s, 0}, 0.5 * s, 2650, 0, 2, {}, {}, flags));
   Simulation sim(std::move(sc));
   std::vector<std::pair<int, int>> pairs;
   for (int j = 0; j < ny; ++j)

@@ -10,6 +10,7 @@
 #include "lab/run.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <filesystem>
@@ -560,4 +561,100 @@ TEST(FluidNetwork, RunWritesFluidSnapshotsHistoryAndSummary) {
   EXPECT_EQ(s["fluid"]["breakage_exchange"], "III.5");
   EXPECT_TRUE(s["stage_seconds"].contains("fluid"));
   fs::remove_all(dir);
+}
+
+TEST(FluidNetwork, ResultsDoNotDependOnTheThreadCount) {
+  // Free bonded discs (70 x 70: the fluid's loops run in parallel above a few thousand items)
+  // pushed by the pressure injected into a central bore: pressures and positions bit for bit.
+  auto run_with = [](int threads) {
+    Simulation sim = lattice(
+        70, 70, kS, 5e-7, // below the critical step with the pores' stiffness (7e-7 s)
+        [](int i, int j) { return std::abs(i - 35) <= 1 && std::abs(j - 35) <= 1; }, 0);
+    sim.scene().options.threads = threads;
+    omp_set_num_threads(threads);
+    FluidSpec f = rigid_spec(0);
+    f.aperture.e_ini = 4e-5; // wide: the pressure spreads and sub-steps
+    f.aperture.e_res = 2e-5;
+    f.bore = Bore{{35 * kS, 35 * kS, 0}, kS};
+    f.injection_rate = 1e-3;
+    sim.start_fluid(f);
+    for (int k = 0; k < 20; ++k)
+      sim.step();
+    return sim;
+  };
+  const Simulation a = run_with(1), b = run_with(2);
+  const FluidNetwork &na = *a.fluid(), &nb = *b.fluid();
+  ASSERT_GT(na.pipes(), 8192u);
+  ASSERT_GT(na.domains(), 4096u);
+  EXPECT_GT(na.substep_stats().max, 1u);
+  EXPECT_GT(na.bore_pressure(), 1e3);
+  for (std::size_t d = 0; d < na.domains(); ++d)
+    ASSERT_EQ(na.pressure(d), nb.pressure(d)) << "domain " << d;
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    ASSERT_EQ(a.particles().pos[i].x, b.particles().pos[i].x) << "particle " << i;
+    ASSERT_EQ(a.particles().pos[i].y, b.particles().pos[i].y) << "particle " << i;
+  }
+  EXPECT_EQ(na.balance().stored, nb.balance().stored);
+  EXPECT_NEAR(na.balance().residual(), 0, 1e-12 * na.balance().injected);
+}
+
+TEST(FluidNetwork, FluidWorkClosesTheEnergyLedger) {
+  // Three free bonded discs around one sealed domain at 5 MPa: the pressure pushes them apart
+  // and the bonds ring (undamped). The ledger's total changes by the work of the fluid forces.
+  Scene sc = disc_scene(0);
+  sc.options.time_step = 0;
+  sc.options.safety_factor = 0.5;
+  const double r = 0.5 * kS;
+  sc.particles.add({0, 0, 0}, r, 2650, 0, 2);
+  sc.particles.add({kS, 0, 0}, r, 2650, 0, 2);
+  sc.particles.add({0.5 * kS, 0.5 * std::sqrt(3.0) * kS, 0}, r, 2650, 0, 2);
+  Simulation sim(std::move(sc));
+  bond_pairs(sim, {{0, 1}, {1, 2}, {0, 2}});
+  FluidSpec f = rigid_spec(0);
+  f.initial_pressure = 5e6;
+  sim.start_fluid(f);
+  // The sealed domain is a spring of ~K_f chord^2 / V, 20 x the bonds' 1e8 N/m: the step from
+  // safety_factor followed the critical step with the fluid's stiffness.
+  const GrainStiffness gs = sim.fluid()->grain_stiffness(sim);
+  EXPECT_GT(gs.stiffness, 10 * 1e8);
+  const double both =
+      1 / std::sqrt(1 / std::pow(sim.current_critical_dt(), 2) + 1 / std::pow(gs.critical_step, 2));
+  EXPECT_NEAR(sim.dt(), 0.5 * both, 1e-12 * both);
+  EXPECT_LT(sim.dt(), 0.3 * sim.fluid()->time_step_before_fluid());
+  sim.set_time_step(0.02 * both); // the leapfrog's energy error ~ (omega dt)^2
+  sim.step();
+  const double e0 = sim.ledger().total();
+  double wmax = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    const double w = sim.fluid()->work();
+    wmax = std::max(wmax, std::abs(w));
+    ASSERT_NEAR(sim.ledger().total() - e0, w, 2e-3 * wmax + 1e-15) << "step " << k;
+  }
+  EXPECT_GT(wmax, 0);
+  EXPECT_LT(sim.fluid()->pressure(0), 5e6); // the domain grew
+}
+
+TEST(FluidNetwork, AStepTheFluidsStiffnessMakesUnstableIsRefused) {
+  // The same sealed triangle with a fixed time step at the mechanical critical step: with the
+  // pore's stiffness that is too long, and start_fluid says so.
+  Scene sc = disc_scene(0);
+  sc.options.time_step = 0;
+  const double r = 0.5 * kS;
+  sc.particles.add({0, 0, 0}, r, 2650, 0, 2);
+  sc.particles.add({kS, 0, 0}, r, 2650, 0, 2);
+  sc.particles.add({0.5 * kS, 0.5 * std::sqrt(3.0) * kS, 0}, r, 2650, 0, 2);
+  Simulation sim(std::move(sc));
+  bond_pairs(sim, {{0, 1}, {1, 2}, {0, 2}});
+  sim.scene().options.time_step = 0.9 * sim.critical_dt();
+  sim.set_time_step(0.9 * sim.critical_dt());
+  try {
+    sim.start_fluid(rigid_spec(0));
+    FAIL() << "accepted";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("with the fluid's stiffness the critical step is"), std::string::npos) << m;
+    EXPECT_NE(m.find("like a spring of"), std::string::npos) << m;
+  }
+  EXPECT_EQ(sim.fluid(), nullptr);
 }
