@@ -8,6 +8,7 @@
 #include "fluid/aperture.hpp"
 #include "fluid/fluid_network.hpp"
 #include "lab/run.hpp"
+#include "record/fluid_writer.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -107,7 +108,9 @@ TEST(FluidNetwork, SquareLatticeStabilityLimit) {
   const double lam = kK * lattice_c() / V * 2 * (2 - 2 * std::cos(std::numbers::pi * (N - 1) / N));
   for (double f : {0.99, 1.01}) {
     Simulation sim = lattice(N + 1, N + 1, kS, f * dt_star);
-    sim.start_fluid(rigid_spec());
+    FluidSpec spec = rigid_spec();
+    spec.floor_at_zero = false; // the growing mode stays linear past p = 0
+    sim.start_fluid(spec);
     FluidNetwork& net = *sim.fluid();
     ASSERT_EQ(net.domains(), std::size_t(N * N));
     std::vector<double> mode(net.domains());
@@ -133,8 +136,27 @@ TEST(FluidNetwork, SquareLatticeStabilityLimit) {
       EXPECT_LT(std::abs(amp), 1e-3); // decays
     else
       EXPECT_GT(std::abs(amp), 50.0); // grows
-    if (f > 1) {
-      EXPECT_EQ(net.substep_stats().over_limit, std::uint64_t(steps));
+    if (f < 1) continue;
+    EXPECT_EQ(net.substep_stats().over_limit, std::uint64_t(steps));
+    // Run on: the mode grows by |1 - f dt* lam| per step until a domain passes max_pressure (0:
+    // K_f), and the run stops there with a diagnosis, at the step the mode predicts.
+    const double g = 1 - f * dt_star * lam;
+    int predicted = steps;
+    for (bool over = false; !over && predicted < 10000;) {
+      ++predicted;
+      for (std::size_t d = 0; d < net.domains() && !over; ++d)
+        over = std::abs(p0 + eps * std::pow(g, predicted) * mode[d]) > kK;
+    }
+    try {
+      for (int k = steps; k < 10000; ++k)
+        sim.step();
+      ADD_FAILURE() << "the unstable fluid step did not stop the run";
+    } catch (const InstabilityError& err) {
+      const std::string m = err.what();
+      EXPECT_NEAR(double(sim.steps() + 1), double(predicted), 1.0) << m; // the failing update
+      EXPECT_NE(m.find("fluid: unstable pressure at step"), std::string::npos) << m;
+      EXPECT_NE(m.find("sub-steps against the stable fluid step"), std::string::npos) << m;
+      EXPECT_NE(m.find("substeps = 0"), std::string::npos) << m;
     }
   }
 }
@@ -472,6 +494,54 @@ TEST(FluidNetwork, SubSteppingKeepsStableWhatOneStepBlowsUp) {
       EXPECT_NE(m.find("substeps = 0"), std::string::npos) << m;
     }
   }
+}
+
+TEST(FluidNetwork, SubStepsWhenACrackOpens) {
+  // The weak bond A-B breaks as B is pulled along +x at 0.1 m/s (1 um per step): the pipe stays,
+  // its aperture e_ini + the gap grows, and with it C = e^3/(12 mu L). The fluid takes one step
+  // while the pipe is tight and then n = ceil(dt / (0.9 min(V1, V2) / (K_f C))) sub-steps, the
+  // count each step reports; the fluid stays bounded and its balance closes. Both triangles grow
+  // by delta/s of their volume per step (-K_f delta/s = -1 MPa each): high pressures, no floor.
+  const double dt = 1e-5;
+  Simulation sim = two_domains(dt, {0.1, 0, 0}, 1);
+  sim.start_fluid(rigid_spec(0));
+  FluidNetwork& net = *sim.fluid();
+  const std::size_t ab = pipe_of(net, 0, 1);
+  const auto d1 = std::size_t(net.pipe_domain_a(ab)), d2 = std::size_t(net.pipe_domain_b(ab));
+  net.set_pressure(d1, 3e8);
+  net.set_pressure(d2, 1e8);
+  std::uint64_t total = 0;
+  std::uint32_t first = 0, most = 0;
+  for (int k = 0; k < 60; ++k) {
+    // The stage of a step sees the positions before that step's integration.
+    const double gap = norm(sim.particles().pos[1] - sim.particles().pos[0]) - kS;
+    sim.step();
+    const SubstepStats& st = net.substep_stats();
+    if (k > 0) { // broken, open
+      ASSERT_NEAR(net.aperture(ab), kE + gap, 1e-15) << "step " << k;
+    }
+    const double e = net.aperture(ab), c = e * e * e / (12 * kMu * kS);
+    const double stable = std::min(net.volume(d1), net.volume(d2)) / (kK * c);
+    ASSERT_NEAR(st.stable_step, stable, 1e-12 * stable) << "step " << k;
+    ASSERT_EQ(st.last, std::uint32_t(std::ceil(dt / (0.9 * st.stable_step)))) << "step " << k;
+    if (k == 0) first = st.last;
+    most = std::max(most, st.last);
+    total += st.last;
+    ASSERT_GT(net.pressure(d2), 0.0);
+    ASSERT_LE(net.pressure(d1), 3e8);
+  }
+  EXPECT_EQ(sim.bonds().intact[std::size_t(net.pipe_bond(ab))], 0);
+  EXPECT_EQ(first, 1u);  // e = e_ini: a stable step of seconds
+  EXPECT_GT(most, 100u); // e ~ 60 um: ~125
+  EXPECT_EQ(net.substep_stats().max, most);
+  EXPECT_EQ(net.substep_stats().total, total);
+  EXPECT_NEAR(net.pressure(d1), net.pressure(d2), 1e-6 * 3e8); // equalised through the crack
+  EXPECT_EQ(net.balance().floor_created, 0.0);
+  EXPECT_NEAR(net.balance().residual(), 0, 1e-12 * net.volume(d1) * 3e8 / kK);
+  // Reported: the summary's "substeps" block (and the history's fluid_substeps column).
+  const nlohmann::json j = fluid_json(sim);
+  EXPECT_EQ(j["substeps"]["max"].get<std::uint32_t>(), most);
+  EXPECT_EQ(j["substeps"]["total"].get<std::uint64_t>(), total);
 }
 
 TEST(FluidNetwork, BadInputIsRefusedNamingTheField) {
