@@ -17,6 +17,9 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
+
+#include <unistd.h>
 
 using namespace rl;
 using namespace rl::fluid_test;
@@ -587,7 +590,9 @@ TEST(FluidNetwork, BadInputIsRefusedNamingTheField) {
 
 TEST(FluidNetwork, RunWritesFluidSnapshotsHistoryAndSummary) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "rocklab_fluid_run";
+  // Per process: several worktrees' suites run on one machine at once.
+  const fs::path dir =
+      fs::temp_directory_path() / ("rocklab_fluid_run_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   Simulation sim =
