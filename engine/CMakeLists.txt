@@ -34,6 +34,7 @@ add_library(rocklab_engine STATIC
   lab/disc_lab.cpp
   lab/fracture_geometry.cpp
   lab/bedding.cpp
+  lab/injection.cpp
 )
 # The rockfall lab (added while it is being written: only when its files are there).
 foreach(src lab/rockfall.cpp lab/rockfall_probe.cpp)

@@ -53,8 +53,9 @@ TEST(DiscLab, ModulusIsLinearInKn) {
 // post-peak stop.
 TEST(DiscLab, UniaxialCompressionAndDirectTension) {
   const Specimen& s = disc_test::small_rectangle();
-  const auto c = run_disc_test(s, disc_spec(DiscTestKind::Compression, disc_test::ch3_bond()));
-  const auto t = run_disc_test(s, disc_spec(DiscTestKind::Tension, disc_test::ch3_bond()));
+  const auto c =
+      run_disc_test(s, disc_spec(DiscTestKind::Compression, disc_test::calibrated_bond()));
+  const auto t = run_disc_test(s, disc_spec(DiscTestKind::Tension, disc_test::calibrated_bond()));
   const auto& rc = c.summary["disc_test"];
   const auto& rt = t.summary["disc_test"];
   std::printf("UCS %.2f MPa, E %.2f GPa, nu %.3f, cracks %d/%d | sigma_t %.2f MPa, E %.2f GPa, "
