@@ -34,6 +34,7 @@ add_library(rocklab_render STATIC
   export/vtp_export.cpp
   video/ffmpeg.cpp
   plot/history_plots.cpp
+  plot/injection_plot.cpp
   frame_renderer.cpp
   series.cpp
 )
