@@ -5,6 +5,7 @@ add_library(rocklab_scenario STATIC
   scenario/scenario.cpp
   scenario/triaxial_scenario.cpp
   scenario/bond_table.cpp
+  scenario/hydrofrac_scenario.cpp
 )
 target_include_directories(rocklab_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab_scenario PUBLIC rocklab_engine PkgConfig::TOMLPP)
@@ -65,6 +66,7 @@ add_executable(rocklab
   cli/cmd_triaxial.cpp
   cli/cmd_sweep.cpp
   cli/study_common.cpp
+  cli/cmd_hydrofrac.cpp
 )
 target_include_directories(rocklab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab PRIVATE rocklab_scenario rocklab_engine rocklab_study CLI11::CLI11)

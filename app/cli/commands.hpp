@@ -19,6 +19,7 @@ void register_sweep(CLI::App& app);    // rocklab sweep <study.toml> --out DIR (
 #ifdef ROCKLAB_HAVE_CALIBRATE
 void register_calibrate(CLI::App& app); // rocklab calibrate <calibration.toml> --out DIR
 #endif
+void register_hydrofrac(CLI::App& app); // rocklab hydrofrac <scenario.toml> --out DIR (ch. III)
 #ifdef ROCKLAB_HAVE_GEOMETRY
 void register_geometry(CLI::App& app);  // rocklab reconstruct ..., rocklab blocks ...
 #endif

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
 #ifdef ROCKLAB_HAVE_CALIBRATE
   rl::cli::register_calibrate(app);
 #endif
+  rl::cli::register_hydrofrac(app);
 #ifdef ROCKLAB_HAVE_GEOMETRY
   rl::cli::register_geometry(app);
 #endif

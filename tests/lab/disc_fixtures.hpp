@@ -79,7 +79,8 @@ inline const Specimen& bored_specimen() {
 
 // An injection at sigma1 (x) : sigma3 (y) with the calibrated bond and the Table III.2 fluid
 // (InjectionSpec's defaults: mu 1e-3 Pa s, K_f 2 GPa, e_ini 1.5 um, e_res 0.5 um, alpha 0.15/MPa),
-// Q = 1e-5 m^3/s, apertures capped at 20 um as the samples (docs/HYDROFRAC.md "Sub-steps").
+// Q = 1e-5 m^3/s; as the samples, Eq. III.11's sigma_n read as a force and apertures capped at
+// 20 um (docs/HYDROFRAC.md "Readings", "Sub-steps").
 inline InjectionSpec base_injection(double sigma1, double sigma3) {
   InjectionSpec s;
   s.lab.bond = calibrated_bond();
@@ -91,6 +92,7 @@ inline InjectionSpec base_injection(double sigma1, double sigma3) {
   s.tensile_strength = kTensileStrength;
   s.fluid.injection_rate = 1e-5;
   s.fluid.aperture.e_max = 2e-5;
+  s.fluid.aperture.reading = NormalReading::Force;
   return s;
 }
 
