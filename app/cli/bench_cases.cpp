@@ -1,6 +1,10 @@
 #include "cli/bench_cases.hpp"
 
 #include "bond/bond_registry.hpp"
+#include "core/simulation.hpp"
+#include "fluid/fluid_spec.hpp"
+#include "lab/injection.hpp"
+#include "lab/lab_walls.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -195,6 +199,80 @@ BenchCase granular_flow(std::size_t n, bool quick) {
   return b;
 }
 
+BenchCase fluid_2d(bool fluid, bool quick) {
+  BenchCase b;
+  b.name = fluid ? "fluid-2d-on" : "fluid-2d-off";
+  // A triangular lattice of discs (spacing 2.66 mm: the ch. III mean diameter; radii 0.97-1 x
+  // half the spacing, seeded), two lattice bonds in three kept: coordination ~4 and mixed
+  // polygons, as a packed specimen has, without the minutes its packing would take. A 15 mm bore
+  // at the centre.
+  Specimen s;
+  s.shape = SpecimenShape::Rectangle;
+  const double d = 2.66e-3, row = d * std::sqrt(3.0) / 2;
+  const int nx = 112, ny = 100; // 11,200 sites, the bore's taken out
+  s.half_x = 0.5 * nx * d;
+  s.half_y = 0.5 * ny * row;
+  s.z_min = -0.5;
+  s.z_max = 0.5;
+  s.bore_radius = 7.5e-3;
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<int> site(std::size_t(nx * ny), -1);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Vec3 x{-s.half_x + (i + 0.5 + 0.5 * (j % 2)) * d - 0.25 * d,
+                   -s.half_y + (j + 0.5) * row, 0};
+      const double r = 0.5 * d * (1 - 0.03 * U(rng));
+      if (norm(x) - r < s.bore_radius) continue;
+      site[std::size_t(j * nx + i)] = int(s.pos.size());
+      s.pos.push_back(x);
+      s.r.push_back(r);
+    }
+  auto link = [&](int a, int c) {
+    if (a < 0 || c < 0 || U(rng) > 2.0 / 3.0) return;
+    s.bond_i.push_back(std::uint32_t(std::min(a, c)));
+    s.bond_j.push_back(std::uint32_t(std::max(a, c)));
+  };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = site[std::size_t(j * nx + i)];
+      if (i + 1 < nx) link(a, site[std::size_t(j * nx + i + 1)]);
+      if (j + 1 < ny) {
+        const int up = i + (j % 2); // the two neighbours in the next row
+        if (up - 1 >= 0 && up - 1 < nx) link(a, site[std::size_t((j + 1) * nx + up - 1)]);
+        if (up < nx) link(a, site[std::size_t((j + 1) * nx + up)]);
+      }
+    }
+  InjectionSpec inj;
+  inj.lab.bond.kn = 3.2e10;
+  inj.lab.bond.ks = 0.67 * 3.2e10;
+  inj.lab.bond.phi_nt = 6.7e4;
+  inj.lab.bond.phi_s = 2.1e5;
+  inj.lab.bond.tan_phi1 = 1.5;
+  inj.lab.bond.tan_phi2 = 0.5;
+  inj.lab.bond.phi_ncr = 4.2e5;
+  inj.lab.grain_friction = 0.5;
+  inj.lab.sigma3 = 20e6;
+  inj.sigma1 = inj.sigma3 = 20e6;
+  b.scene = triaxial_scene(s, inj.lab);
+  b.description = std::to_string(s.size()) +
+                  " discs (2D), jittered triangular lattice, 2/3 of the bonds (new_bond), 15 mm "
+                  "bore, four walls servoing 20 MPa" +
+                  (fluid ? ", fluid network injecting 1e-5 m^3/s" : ", no fluid");
+  b.prepare = [inj](Simulation& sim) { servo_biaxial(sim, inj); };
+  if (fluid)
+    b.after_warmup = [inj, s](Simulation& sim) {
+      FluidSpec f;
+      f.bore = Bore{{0, 0, 0}, s.bore_radius};
+      f.injection_rate = 1e-5;
+      f.impermeable = impermeable_band(sim.particles(), 5e-3);
+      sim.start_fluid(f);
+    };
+  b.warmup_steps = quick ? 500 : 2000;
+  b.steps = quick ? 300 : 2000;
+  return b;
+}
+
 namespace {
 constexpr std::size_t kSizes[] = {5000, 20000, 80000, 320000};
 
@@ -217,6 +295,8 @@ std::vector<std::string> bench_case_names() {
   names.push_back("granular-flow-20k");
   names.push_back("granular-dense-20k-ledger");
   names.push_back("bonded-20k-ledger");
+  names.push_back("fluid-2d-off");
+  names.push_back("fluid-2d-on");
   return names;
 }
 
@@ -232,6 +312,9 @@ BenchCase make_bench_case(const std::string& name, bool quick) {
   if (name == "granular-flow-20k") return granular_flow(20000, quick);
   if (name == "granular-dense-20k-ledger") return with_ledger(granular_dense(20000, quick));
   if (name == "bonded-20k-ledger") return with_ledger(bonded(20000, quick));
+
+  if (name == "fluid-2d-off" || name == "fluid-2d-on")
+    return fluid_2d(name == "fluid-2d-on", quick);
   for (std::size_t n : kSizes) {
     if (name == "granular-dense-" + std::to_string(n / 1000) + "k") return granular_dense(n, quick);
     if (name == "bonded-" + std::to_string(n / 1000) + "k") return bonded(n, quick);

@@ -125,7 +125,9 @@ int bench_command(const BenchArgs& a) {
       bc.scene.options.threads = t;
       omp_set_num_threads(t);
       Simulation sim(std::move(bc.scene));
+      if (bc.prepare) bc.prepare(sim);
       sim.run_steps(bc.warmup_steps);
+      if (bc.after_warmup) bc.after_warmup(sim);
       const StageTimes before = sim.stage_times();
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = process_cpu_seconds();
