@@ -28,3 +28,8 @@ gtest_discover_tests(test_hydrofrac_lab PROPERTIES LABELS "lab;hydrofrac" DISCOV
 add_executable(test_aniso_models test_smooth_joint.cpp test_bedding.cpp)
 target_link_libraries(test_aniso_models PRIVATE rocklab_engine GTest::gtest_main)
 gtest_discover_tests(test_aniso_models PROPERTIES LABELS lab DISCOVERY_TIMEOUT 60)
+
+# The ch. III trends on the reduced injection specimen (several injections, minutes each).
+add_executable(test_hydrofrac_extended test_injection_trends.cpp)
+target_link_libraries(test_hydrofrac_extended PRIVATE rocklab_engine GTest::gtest_main)
+gtest_discover_tests(test_hydrofrac_extended PROPERTIES LABELS "extended;hydrofrac" DISCOVERY_TIMEOUT 60)
