@@ -219,28 +219,14 @@ void read_series(Table& t, HydrofracScenario& s) {
 } // namespace
 
 HydrofracScenario parse_hydrofrac_scenario(const std::string& text, const std::string& file) {
-  toml::table root;
-  try {
-    root = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(file + ":" + std::to_string(e.source().begin.line) + ": " +
-                        std::string(e.description()));
-  }
+  const toml::table root = lab_toml::parse(text, file);
   HydrofracScenario s;
   s.path = file;
-  for (auto&& [k, v] : root) {
-    const std::string key(k.str());
-    if (key != "title" && key != "specimen" && key != "bond" && key != "test" && key != "fluid" &&
-        key != "series")
-      throw ScenarioError(file + ":" + std::to_string(v.source().begin.line) + ": unknown key '" +
-                          key + "' (expected one of: title, specimen, bond, test, fluid, series)");
-  }
-  if (const toml::node* t = root.get("title")) {
-    if (!t->is_string())
-      throw ScenarioError(file + ":" + std::to_string(t->source().begin.line) +
-                          ": 'title' must be a string");
-    s.title = t->value<std::string>().value();
-  }
+  Table top(root, "the top level", file);
+  s.title = top.choice("title", "", {});
+  for (const char* k : {"specimen", "bond", "test", "fluid", "series"})
+    (void)top.has(k);
+  top.finish();
   Table spec(sub(root, "specimen", file, true), "[specimen]", file);
   read_specimen(spec, s);
   Table test(sub(root, "test", file, false), "[test]", file);

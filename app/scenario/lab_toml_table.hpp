@@ -122,4 +122,14 @@ inline const toml::table& sub(const toml::table& root, const std::string& k,
   return *n->as_table();
 }
 
+// The file's text parsed; a syntax error as file:line: what the parser says.
+inline toml::table parse(const std::string& text, const std::string& file) {
+  try {
+    return toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(file + ":" + std::to_string(e.source().begin.line) + ": " +
+                        std::string(e.description()));
+  }
+}
+
 } // namespace rl::lab_toml
