@@ -9,6 +9,7 @@ add_executable(test_render
   test_io_export.cpp
   test_series.cpp
   test_cli.cpp
+  test_injection_plot.cpp
   ${PROJECT_SOURCE_DIR}/app/cli/cmd_render.cpp
 )
 target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/app)
