@@ -78,11 +78,12 @@ struct BondResult {
   double e_released = 0; // strain energy released at breakage this step
   BreakMode broke = BreakMode::None;
   bool intact_after = true;
-  // A bond acting along a fixed plane through the particle centres (smooth joint): the plane's
-  // unit normal, oriented from i to j. The engine then applies `force` at the centres (no lever
-  // torque, only `moment`) and records cracks with this normal. Zero: the bond acts at the contact
-  // point along the centre line.
+  // A bond acting across a plane of fixed orientation (smooth joint): the plane's unit normal,
+  // oriented from i to j; the engine records its cracks with this normal. Zero: the centre line.
   Vec3 plane_normal;
+  // The force acts at the particle centres: no lever-arm torque, only `moment` (a broken smooth
+  // joint sliding on its plane). False: at the contact point.
+  bool at_centres = false;
   // The penetration the engine's exploding-overlap check compares with max_overlap_ratio x the
   // smaller radius. The engine sets it to -gap (the spheres' overlap) before calling the model; a
   // model whose pairs may overlap legitimately (a sliding smooth joint) reports its own measure.

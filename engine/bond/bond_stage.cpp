@@ -152,8 +152,8 @@ void Simulation::bond_stage() {
       // on the model's measure of penetration (a sliding smooth joint may overlap its grains).
       if (r.overlap > max_ratio * std::min(k.ri, k.rj) && out[4] == 0)
         out[4] = double(q) + 1, out[5] = r.overlap;
-      const bool at_centres = norm2(r.plane_normal) > 0; // a joint: no lever arm
-      const Vec3 nb_dir = at_centres ? r.plane_normal : k.n;
+      const bool at_centres = r.at_centres; // a sliding joint: no lever arm
+      const Vec3 nb_dir = norm2(r.plane_normal) > 0 ? r.plane_normal : k.n;
       if (intact && r.broke != BreakMode::None) {
         B.intact[q] = 0;
         const double fn = dot(B.force[q], nb_dir); // on j along i->j: compression positive

@@ -76,9 +76,8 @@ struct Peak {
 // its plane until it fails.
 Peak shear_at(double fn, double v = 0.05) {
   DrivenPair pr(oblique());
-  pr.move({0, 0, 0}, true); // bonding state
   const double un = -fn / pr.p.kn;
-  pr.d.z += un; // normal displacement along n, set at once (secant law)
+  pr.move({0, 0, un / pr.dt}, true); // the normal displacement along n in one step
   Peak out;
   for (int n = 0; n < 10000000; ++n) {
     const BondResult r = pr.move({0, v, 0}, true);
@@ -132,8 +131,8 @@ TEST(SmoothJoint, IsRegisteredAndRefusesAZeroNormal) {
 }
 
 // Motion in the joint plane: pure shear. Along x the centre distance changes (a bond along the
-// centre line would be compressed by ks/kn-independent amounts); the joint sees F_n = 0 exactly
-// and a shear force k_s u_s in the plane, applied through the centres (no torque).
+// centre line would be compressed); the joint sees F_n = 0 and a shear force k_s u_s in the
+// plane, applied at the contact point (the intact joint: lever-arm torques, no bending moment).
 TEST(SmoothJoint, MotionInTheJointPlaneIsPureShear) {
   Scene sc = two_spheres(oblique(), joint_params(), kFixedTranslation | kFixedRotation);
   sc.particles.vel[1] = {-0.04, 0.016, 0}; // m/s, in the plane z = const
@@ -153,8 +152,12 @@ TEST(SmoothJoint, MotionInTheJointPlaneIsPureShear) {
     ASSERT_NEAR(norm(us - v * (k * 1e-8)), 0.0, 1e-15);
     ASSERT_NEAR(f.x, -ks * us.x, 1e-9 * ks * norm(us) + 1e-9) << k;
     ASSERT_NEAR(f.y, -ks * us.y, 1e-9 * ks * norm(us) + 1e-9) << k;
-    ASSERT_EQ(norm(sim.bonds().torque_i[0]), 0.0);
-    ASSERT_EQ(norm(sim.bonds().torque_j[0]), 0.0);
+    // the intact joint acts at the contact point: the lever-arm torques of its force
+    const Vec3 d = sim.particles().pos[1] - sim.particles().pos[0];
+    const double lj = kR + 0.5 * (norm(d) - 2 * kR);
+    const Vec3 tj = cross(d * (-lj / norm(d)), f);
+    ASSERT_NEAR(norm(sim.bonds().torque_j[0] - tj), 0.0, 1e-9 * (norm(tj) + 1e-12));
+    ASSERT_NEAR(norm(sim.bonds().torque_i[0] - tj), 0.0, 1e-9 * (norm(tj) + 1e-12));
     dist_change = norm(sim.particles().pos[1] - sim.particles().pos[0]) - 2 * kR;
   }
   // It moved towards i's axis: the centre distance fell by 1.4 um (a centre-line bond would
@@ -227,11 +230,13 @@ TEST(SmoothJoint, BrokenJointSlidesPastWithOverlapAndNoRollingTorque) {
   bool handed_back = false;
   std::uint64_t k = 0;
   for (; k < 400000 && !handed_back; ++k) {
+    const bool was_intact = sim.bonds().intact[0] != 0;
     sim.step(); // throws if the overlap check ignored the joint
     const double gap = norm(P.pos[1] - P.pos[0]) - 2 * kR;
     max_overlap = std::max(max_overlap, -gap);
     handed_back = sim.bonds().state[0].aux[2] == kJointHandedBack;
-    if (sim.bonds().intact[0] || handed_back) continue;
+    // the step it breaks in acts as the intact joint did, at the contact point
+    if (was_intact || handed_back) continue;
     const Vec3 f = sim.bonds().force[0]; // on j
     ASSERT_NEAR(f.z, fn, 1e-6 * fn) << k;
     ASSERT_NEAR(f.x, -fn * joint_params().tan_phi_r, 1e-6 * fn) << k; // sliding friction
@@ -278,9 +283,9 @@ TEST(SmoothJoint, SqueezedThroughAlongItsNormalIsStillAnExplodingOverlap) {
 }
 
 // A free pair joined by an intact joint at 45 deg, launched with a relative velocity: no damping,
-// so the ledger (kinetic + strain) is constant, nothing spins, and the joint force keeps its
-// direction (along n and in the plane) while the centre line turns.
-TEST(SmoothJoint, FreePairConservesEnergyAndDoesNotSpin) {
+// so the ledger (kinetic + strain) is constant without drift, and linear and angular momentum
+// (about the origin, spins included) are conserved: the joint acts at the contact point.
+TEST(SmoothJoint, FreePairConservesEnergyAndMomentum) {
   Scene sc = two_spheres(oblique(), joint_params(), 0);
   sc.particles.vel[1] = {0.3, -0.2, 0.5};
   sc.options.safety_factor = 0.2;
@@ -298,7 +303,6 @@ TEST(SmoothJoint, FreePairConservesEnergyAndDoesNotSpin) {
     dev = std::max(dev, std::abs(e - e0) / e0);
     if (k < w) first += e / w;
     if (k >= n - w) last += e / w;
-    ASSERT_EQ(norm(sim.particles().omega[0]) + norm(sim.particles().omega[1]), 0.0);
   }
   std::printf("[ joint    ] free pair: energy swing %.2e, drift %.2e of the total\n", dev,
               (last - first) / e0);
@@ -308,4 +312,18 @@ TEST(SmoothJoint, FreePairConservesEnergyAndDoesNotSpin) {
   const auto& P = sim.particles();
   const Vec3 p = P.vel[0] * P.mass[0] + P.vel[1] * P.mass[1];
   EXPECT_NEAR(norm(p - Vec3{0.3, -0.2, 0.5} * P.mass[1]), 0.0, 1e-12 * P.mass[1]);
+  // L = sum m x(t) x v(t) + I w(t), with the velocities synchronised to the positions
+  auto L = [&] {
+    Vec3 l{};
+    for (std::size_t i = 0; i < 2; ++i)
+      l += cross(P.pos[i], sim.velocity(i)) * P.mass[i] + sim.angular_velocity(i) * P.inertia[i];
+    return l;
+  };
+  const Vec3 L0 = cross(oblique(), Vec3{0.3, -0.2, 0.5}) * P.mass[1];
+  double spin = 0;
+  for (std::size_t i = 0; i < 2; ++i)
+    spin = std::max(spin, norm(P.omega[i]));
+  std::printf("[ joint    ] free pair: |L - L0| / |L0| = %.2e, spin up to %.3g rad/s\n",
+              norm(L() - L0) / norm(L0), spin);
+  EXPECT_LT(norm(L() - L0), 1e-3 * norm(L0));
 }
