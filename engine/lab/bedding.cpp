@@ -195,6 +195,69 @@ void set_joint(BondList& B, std::size_t b, std::uint8_t model, std::uint16_t gro
   smooth_joint_init(B.state[b], d, n);
 }
 
+// The unbonded pairs across a joint plane closer than spec.reach, added as broken (frictional)
+// smooth joints of the plane's group.
+std::size_t add_frictional_joints(Scene& sc, const JointPlaneSpec& spec,
+                                  const JointPlaneReport& rep, std::uint8_t model) {
+  const auto& P = sc.particles;
+  BondList& B = sc.bonds;
+  std::vector<std::uint64_t> bonded(B.size());
+  for (std::size_t b = 0; b < B.size(); ++b)
+    bonded[b] = std::uint64_t(std::min(B.i[b], B.j[b])) << 32 | std::max(B.i[b], B.j[b]);
+  std::sort(bonded.begin(), bonded.end());
+  double rmax = 0;
+  for (double r : P.radius)
+    rmax = std::max(rmax, r);
+  const double h = 2 * rmax + spec.reach; // the largest centre distance of a pair within reach
+  // Particles within h of the plane, binned on a grid of cell h (a pair lies in adjacent cells).
+  std::vector<std::uint32_t> near;
+  std::vector<double> side(P.size());
+  for (std::uint32_t k = 0; k < P.size(); ++k) {
+    side[k] = dot(P.pos[k] - spec.point, rep.normal);
+    if (std::abs(side[k]) <= h) near.push_back(k);
+  }
+  auto cell = [h](const Vec3& x) {
+    return std::array<long, 3>{long(std::floor(x.x / h)), long(std::floor(x.y / h)),
+                               long(std::floor(x.z / h))};
+  };
+  std::vector<std::pair<std::array<long, 3>, std::uint32_t>> cells;
+  for (auto k : near)
+    cells.push_back({cell(P.pos[k]), k});
+  std::sort(cells.begin(), cells.end());
+  std::size_t added = 0;
+  for (auto i : near) {
+    const auto c = cell(P.pos[i]);
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const std::array<long, 3> key{c[0] + dx, c[1] + dy, c[2] + dz};
+          auto it =
+              std::lower_bound(cells.begin(), cells.end(), std::make_pair(key, std::uint32_t(0)));
+          for (; it != cells.end() && it->first == key; ++it) {
+            const std::uint32_t j = it->second;
+            if (j <= i || side[i] * side[j] >= 0) continue; // one pair, opposite sides
+            const Vec3 d = P.pos[j] - P.pos[i];
+            const double gap = norm(d) - P.radius[i] - P.radius[j];
+            if (gap >= spec.reach) continue;
+            if (std::binary_search(bonded.begin(), bonded.end(), std::uint64_t(i) << 32 | j))
+              continue;
+            B.i.push_back(i);
+            B.j.push_back(j);
+            B.model.push_back(model);
+            B.group.push_back(rep.joint_group);
+            B.family.push_back(BondFamily::Joint);
+            B.intact.push_back(0); // frictional from the start
+            BondState st;
+            st.aux[0] = std::max(gap, 0.0);
+            smooth_joint_init(st, d, rep.normal);
+            B.state.push_back(st);
+            ++added;
+          }
+        }
+  }
+  return added;
+}
+
 } // namespace
 
 double orientation_factor(const OrientationFactor& f, double delta_deg) {
@@ -453,6 +516,8 @@ JointPlaneReport apply_joint_plane(Scene& sc, const JointPlaneSpec& spec) {
     throw SceneError("joint plane: normal = (" + num(spec.normal.x) + ", " + num(spec.normal.y) +
                      ", " + num(spec.normal.z) + "): expected a vector of non-zero length");
   check_joint_params(spec.joint, "joint");
+  if (!(spec.reach >= 0) || !std::isfinite(spec.reach))
+    throw SceneError("joint plane: reach = " + num(spec.reach) + ": expected a gap >= 0 m");
   BondList& B = sc.bonds;
   if (B.size() == 0)
     throw SceneError("joint plane: the scene has no bonds: smooth joints replace bonds crossing "
@@ -475,6 +540,7 @@ JointPlaneReport apply_joint_plane(Scene& sc, const JointPlaneSpec& spec) {
     set_joint(B, b, sj, rep.joint_group, g.xj[b] - g.xi[b], rep.normal);
     ++rep.joints;
   }
+  if (spec.reach > 0) rep.frictional = add_frictional_joints(sc, spec, rep, sj);
   return rep;
 }
 
@@ -483,6 +549,7 @@ nlohmann::json JointPlaneReport::to_json() const {
           {"normal", {normal.x, normal.y, normal.z}},
           {"bonds", bonds},
           {"joints", joints},
+          {"frictional", frictional},
           {"joint_group", joint_group}};
 }
 

@@ -155,15 +155,22 @@ BeddingReport apply_bedding(Scene& scene, const BeddingSpec& spec);
 // One through-going joint plane (a test of Jaeger's plane of weakness, a fault): every bond whose
 // centre-line segment crosses the plane through `point` with normal `normal` (any length > 0,
 // normalised) becomes a smooth joint of `joint` (appended as a new group, joint_normal set);
-// the other bonds are unchanged.
+// the other bonds are unchanged. With reach > 0, every unbonded pair across the plane whose
+// surfaces are closer than `reach` (m) joins as a frictional smooth joint (a bond made broken:
+// no cohesion, friction tan_phi_r): the pairs a sliding plane brings into contact would otherwise
+// meet as ordinary contacts along their centre lines, and their interlocking makes the cut a
+// rough granular interface, not a smooth plane (docs/ANISOTROPY.md, Jaeger's plane).
 struct JointPlaneSpec {
   Vec3 point, normal{0, 0, 1};
   BondParams joint;
+  double reach = 0; // m
 };
 
 struct JointPlaneReport {
   Vec3 point, normal;
-  std::size_t bonds = 0, joints = 0;
+  std::size_t bonds = 0;      // bonds of the scene before
+  std::size_t joints = 0;     // bonds turned into smooth joints (cohesive)
+  std::size_t frictional = 0; // unbonded pairs added as frictional joints (reach)
   std::uint16_t joint_group = 0;
   nlohmann::json to_json() const;
 };
