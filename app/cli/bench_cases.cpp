@@ -3,8 +3,11 @@
 #include "bond/bond_registry.hpp"
 #include "core/simulation.hpp"
 #include "fluid/fluid_spec.hpp"
+#include "lab/bedding.hpp"
 #include "lab/injection.hpp"
 #include "lab/lab_walls.hpp"
+#include "lab/specimen.hpp"
+#include "lab/triaxial.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -284,7 +287,46 @@ BenchCase with_ledger(BenchCase b) {
   b.scene.options.energy = true;
   return b;
 }
+
+// The bedded-rock specimen of the jointed cases: a cuboid of Table II.2's grains (radii 0.8-1.2
+// mm, H = 2 W), compacted once per process (about a minute of setup, not timed).
+const Specimen& table_ii2_specimen(std::size_t n) {
+  static std::unordered_map<std::size_t, Specimen> cache;
+  if (auto it = cache.find(n); it != cache.end()) return it->second;
+  SpecimenSpec sp;
+  sp.shape = SpecimenShape::Cuboid;
+  sp.count = n;
+  sp.grades = {{0.8e-3, 0.9e-3, 1.0e-3, 1.1e-3, 1.2e-3}, {1, 1, 1, 1, 1}};
+  sp.seed = 12;
+  return cache[n] = make_specimen(sp);
+}
 } // namespace
+
+BenchCase bedded_specimen(std::size_t n, bool quick, bool joints) {
+  // The triaxial lab's scene of a Table II.2-like cuboid (new bond, Table II.2 matrix values),
+  // with the bedding of ch. II at theta = 45 deg (smooth joints along the patches, 91 orientation
+  // groups: lab/bedding.hpp) or without it, the top platen compressing at 1e-7 axial strain per
+  // step; strengths as printed, so nothing breaks: the intact stage of a test.
+  const Specimen& sp = table_ii2_specimen(n);
+  TriaxialSpec t;
+  t.bond = table_ii2_matrix();
+  BenchCase b;
+  b.scene = triaxial_scene(sp, t);
+  b.name = (joints ? "jointed-" : "bonded-specimen-") + std::to_string(n / 1000) + "k";
+  std::string what = " spheres, Table II.2 cuboid, new_bond";
+  if (joints) {
+    const BeddingReport r = apply_bedding(b.scene, table_ii2_bedding(45));
+    what += " bedded at theta 45 (" + std::to_string(r.joints) + " smooth joints, " +
+            std::to_string(r.matrix_groups) + " orientation groups)";
+  }
+  b.description = std::to_string(sp.size()) + what + ", top platen compressing";
+  const double dt = Simulation(Scene(b.scene)).dt();
+  b.scene.walls[lab_wall::kTop].velocity = {0, 0, -1e-7 * sp.height() / dt};
+  b.warmup_steps = quick ? 50 : 200;
+  b.steps = quick ? 300 : 2000;
+  b.scene.options.energy = false; // as the other cases: no ledger
+  return b;
+}
 
 std::vector<std::string> bench_case_names() {
   std::vector<std::string> names;
@@ -297,6 +339,8 @@ std::vector<std::string> bench_case_names() {
   names.push_back("bonded-20k-ledger");
   names.push_back("fluid-2d-off");
   names.push_back("fluid-2d-on");
+  names.push_back("bonded-specimen-20k");
+  names.push_back("jointed-20k");
   return names;
 }
 
@@ -315,6 +359,8 @@ BenchCase make_bench_case(const std::string& name, bool quick) {
 
   if (name == "fluid-2d-off" || name == "fluid-2d-on")
     return fluid_2d(name == "fluid-2d-on", quick);
+  if (name == "bonded-specimen-20k") return bedded_specimen(20000, quick, false);
+  if (name == "jointed-20k") return bedded_specimen(20000, quick, true);
   for (std::size_t n : kSizes) {
     if (name == "granular-dense-" + std::to_string(n / 1000) + "k") return granular_dense(n, quick);
     if (name == "bonded-" + std::to_string(n / 1000) + "k") return bonded(n, quick);

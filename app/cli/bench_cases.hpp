@@ -45,8 +45,15 @@ BenchCase fluid_2d(bool fluid, bool quick);
 // (compaction and collisions; neighbour lists rebuilt every few tens of steps).
 BenchCase granular_flow(std::size_t n, bool quick);
 
+// jointed-20k: a Table II.2-like cuboid specimen (20,000 spheres, r 0.8-1.2 mm) in the triaxial
+// lab's walls, bedded at theta = 45 deg (ch. II: smooth joints and 91 orientation groups), the top
+// platen compressing; bonded-specimen-20k: the same specimen without the bedding (the joints'
+// and groups' own cost is the difference).
+BenchCase bedded_specimen(std::size_t n, bool quick, bool joints);
+
 // granular-dense-{5,20,80,320}k, bonded-{5,20,80,320}k, granular-asleep-20k, granular-flow-20k,
-// granular-dense-20k-ledger, bonded-20k-ledger (energy ledger on) and fluid-2d-{off,on}.
+// granular-dense-20k-ledger, bonded-20k-ledger (energy ledger on), fluid-2d-{off,on},
+// bonded-specimen-20k and jointed-20k.
 std::vector<std::string> bench_case_names();
 // What `rocklab bench` runs without --case: every case; with --quick, the small ones (5k-80k
 // granular, bonded-20k), short.
