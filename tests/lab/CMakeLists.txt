@@ -25,7 +25,7 @@ gtest_discover_tests(test_hydrofrac_lab PROPERTIES LABELS "lab;hydrofrac" DISCOV
 
 # Ch. II models (smooth joint, bedding insertion, Jaeger's plane of weakness): label lab; the full
 # Jaeger sweep and the Table II.2-size joint counts are in test_aniso_models_extended.
-add_executable(test_aniso_models test_smooth_joint.cpp test_bedding.cpp)
+add_executable(test_aniso_models test_smooth_joint.cpp test_bedding.cpp test_jaeger.cpp)
 target_link_libraries(test_aniso_models PRIVATE rocklab_engine GTest::gtest_main)
 gtest_discover_tests(test_aniso_models PROPERTIES LABELS lab DISCOVERY_TIMEOUT 60)
 
@@ -33,3 +33,6 @@ gtest_discover_tests(test_aniso_models PROPERTIES LABELS lab DISCOVERY_TIMEOUT 6
 add_executable(test_hydrofrac_extended test_injection_trends.cpp)
 target_link_libraries(test_hydrofrac_extended PRIVATE rocklab_engine GTest::gtest_main)
 gtest_discover_tests(test_hydrofrac_extended PROPERTIES LABELS "extended;hydrofrac" DISCOVERY_TIMEOUT 60)
+add_executable(test_aniso_models_extended test_aniso_models_extended.cpp)
+target_link_libraries(test_aniso_models_extended PRIVATE rocklab_engine GTest::gtest_main)
+gtest_discover_tests(test_aniso_models_extended PROPERTIES LABELS extended DISCOVERY_TIMEOUT 60)
