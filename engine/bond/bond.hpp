@@ -90,6 +90,13 @@ struct BondResult {
   double overlap = 0;
 };
 
+// What a bonded pair presents to the critical time step: its normal and shear spring stiffness
+// (N/m) and the rotational stiffness of its moments (N m/rad). A model without its own
+// `stiffness(const BondParams&, double ri, double rj)` presents {kn, ks, kr} of its group.
+struct BondStiffness {
+  double kn = 0, ks = 0, kr = 0;
+};
+
 struct Crack {
   double time;
   Vec3 point, normal;

@@ -78,4 +78,21 @@ inline void dispatch_bond(std::uint8_t model, const BondKinematics& k, const Bon
   (std::make_index_sequence<kBondModelCount>{});
 }
 
+template <class Model>
+inline BondStiffness model_stiffness(const BondParams& p, double ri, double rj) {
+  if constexpr (requires { Model::stiffness(p, ri, rj); })
+    return Model::stiffness(p, ri, rj);
+  else
+    return {p.kn, p.ks, p.kr};
+}
+
+// The stiffness of one bonded pair for the critical time step (BondStiffness in bond.hpp).
+inline BondStiffness bond_stiffness(std::uint8_t model, const BondParams& p, double ri, double rj) {
+  BondStiffness k{p.kn, p.ks, p.kr};
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    ((model == I ? (k = model_stiffness<std::tuple_element_t<I, BondModels>>(p, ri, rj), true) : false) || ...);
+  }(std::make_index_sequence<kBondModelCount>{});
+  return k;
+}
+
 } // namespace rl

@@ -10,9 +10,9 @@
 //   shear:   tau_max   = |F_s| / A + |M_t| R / J >= tau_bar
 // The grains' linear contact (kn, ks of the bond group, friction tan_phi_r, no tension) acts
 // whenever they overlap, before and after breakage; the bond owns the pair, so it is computed
-// here. For the critical step set BondParams::kr = kn_bar I of the largest bond
-// (parallel_bond_kr() in lab/calibration.hpp); the engine adds kn, not kn_bar A, to the
-// translational stiffness, so keep a safety factor (see docs/TRIAXIAL.md).
+// here. For the critical step the pair presents the grains' and the cement's springs together
+// (stiffness() below: kn + kn_bar A, ks + ks_bar A, and the cement's bending kn_bar I or twisting
+// ks_bar J, whichever is stiffer; BondParams::kr, if a lab set it, is added on top).
 //
 // State: fn = cement normal force, fs = cement shear force, moment = cement moment (on j);
 // aux[0] = gap at bonding (Simulation::add_bond), aux[1..3] = shear force of the grains' contact.
@@ -20,6 +20,7 @@
 
 #include "bond/bond_kernel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string_view>
@@ -89,6 +90,14 @@ inline double parallel_bond_energy(const BondParams& p, const ParallelBondSectio
 
 struct ParallelBond {
   static constexpr std::string_view name = "parallel_bond";
+
+  // Intact, the grains' spring and the cement act in parallel (in compression for touching
+  // grains, both ways when welded): the stiffest the pair can be.
+  static BondStiffness stiffness(const BondParams& p, double ri, double rj) {
+    const ParallelBondSection c = parallel_bond_section(p, ri, rj);
+    return {p.kn + p.kn_bar * c.area, p.ks + p.ks_bar * c.area,
+            p.kr + std::max(p.kn_bar * c.inertia, p.ks_bar * c.polar)};
+  }
 
   static void compute(const BondKinematics& k, const BondParams& p, BondState& s, bool intact,
                       BondResult& r) {

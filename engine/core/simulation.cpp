@@ -177,11 +177,13 @@ void Simulation::compute_critical_dt(bool initial) {
   }
   const BondList& B = scene_.bonds;
   for (std::size_t b = 0; b < B.size(); ++b) {
-    const BondParams& g = scene_.bond_groups[B.group[b]];
     const auto i = B.i[b], j = B.j[b];
-    kt[i] += g.kn, kt[j] += g.kn;
-    kr[i] += g.ks * P.radius[i] * P.radius[i] + g.kr;
-    kr[j] += g.ks * P.radius[j] * P.radius[j] + g.kr;
+    // The pair's own stiffness (a parallel bond: grains and cement together, bond_registry.hpp).
+    const BondStiffness k =
+        bond_stiffness(B.model[b], scene_.bond_groups[B.group[b]], P.radius[i], P.radius[j]);
+    kt[i] += k.kn, kt[j] += k.kn;
+    kr[i] += k.ks * P.radius[i] * P.radius[i] + k.kr;
+    kr[j] += k.ks * P.radius[j] * P.radius[j] + k.kr;
   }
   for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
     const Wall& wall = scene_.walls[w];
@@ -272,7 +274,9 @@ std::string Simulation::time_step_diagnosis() const {
     }
     for (std::size_t b = 0; b < scene_.bonds.size(); ++b)
       if (scene_.bonds.i[b] == i || scene_.bonds.j[b] == i)
-        kb += scene_.bond_groups[scene_.bonds.group[b]].kn;
+        kb += bond_stiffness(scene_.bonds.model[b], scene_.bond_groups[scene_.bonds.group[b]],
+                             P.radius[scene_.bonds.i[b]], P.radius[scene_.bonds.j[b]])
+                  .kn;
     for (std::size_t w = 0; w < scene_.walls.size(); ++w) {
       const Wall& wall = scene_.walls[w];
       if (wall_gap(wall, P.pos[i], P.radius[i]) < 0) kw += wall.contact.kn;
@@ -303,7 +307,7 @@ bool Simulation::stiffness_changed() {
   for (const auto& w : scene_.walls)
     see(w.contact.kn), see(w.contact.ks);
   for (const auto& g : scene_.bond_groups)
-    see(g.kn), see(g.ks), see(g.kr);
+    see(g.kn), see(g.ks), see(g.kr), see(g.kn_bar), see(g.ks_bar), see(g.radius_multiplier);
   return changed;
 }
 

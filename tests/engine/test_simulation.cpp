@@ -1,4 +1,5 @@
 // The stage loop: time-step checks, instability diagnosis, 2D discs and thread-count identity.
+#include "bond/bond_registry.hpp"
 #include "core/error.hpp"
 #include "core/simulation.hpp"
 
@@ -73,6 +74,38 @@ TEST(Simulation, DefaultStepIsSafetyFactorTimesCritical) {
   EXPECT_NEAR(sim.dt(), 0.3 * sim.critical_dt(), 1e-18);
   const double m = 4.0 / 3.0 * M_PI * 1e-6 * 2650;
   EXPECT_NEAR(sim.critical_dt(), std::min(std::sqrt(m / 1e5), std::sqrt(0.4 * m / 5e4)), 1e-12);
+}
+
+// A parallel-bonded pair presents its grains' and its cement's springs together to the critical
+// step (bond_registry.hpp, ParallelBond::stiffness): k_n + k_n_bar A in translation, and in
+// rotation (k_s + k_s_bar A) r^2 plus the stiffer of the cement's bending k_n_bar I and twisting
+// k_s_bar J (Table 3's bond between two 5 mm grains: the cement adds 4 % to the normal spring).
+TEST(Simulation, ParallelBondCriticalStepCountsGrainsAndCement) {
+  Scene s;
+  Material m;
+  m.kn = 6e8, m.ks = 2.4e8;
+  s.materials.push_back(m);
+  s.options.gravity = {};
+  const double r = 5e-3, rho = 2390;
+  s.particles.add({0, 0, 0}, r, rho, 0, 3);
+  s.particles.add({2 * r, 0, 0}, r, rho, 0, 3);
+  BondParams b;
+  b.name = "cement";
+  b.kn = 6e8, b.ks = 2.4e8, b.kn_bar = 3e11, b.ks_bar = 1.2e11, b.radius_multiplier = 1;
+  b.sigma_bar = b.tau_bar = 1e12;
+  s.bond_groups.push_back(b);
+  BondList& B = s.bonds; // in the scene before construction, as the rockfall lab builds a block
+  B.i = {0}, B.j = {1}, B.model = {std::uint8_t(bond_model_index("parallel_bond"))}, B.group = {0};
+  B.family = {BondFamily::Matrix}, B.intact = {1}, B.state = {BondState{}};
+  B.force = B.torque_i = B.torque_j = {Vec3{}};
+  Simulation sim(std::move(s));
+  const double mass = 4.0 / 3.0 * M_PI * r * r * r * rho, inertia = 0.4 * mass * r * r;
+  const double A = M_PI * r * r, I = 0.25 * M_PI * r * r * r * r, J = 2 * I;
+  const double kt = b.kn + b.kn_bar * A;
+  const double kr = (b.ks + b.ks_bar * A) * r * r + std::max(b.kn_bar * I, b.ks_bar * J);
+  EXPECT_NEAR(sim.critical_dt() / std::min(std::sqrt(mass / kt), std::sqrt(inertia / kr)), 1.0,
+              1e-12);
+  EXPECT_LT(sim.critical_dt(), 0.98 * std::sqrt(mass / b.kn)); // not the grains' spring alone
 }
 
 TEST(Simulation, NonFiniteStateStopsWithParticleAndStep) {
