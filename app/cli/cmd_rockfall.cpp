@@ -75,7 +75,7 @@ Coefficients first_impact(const RockfallSpec& spec) {
   c.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
   const auto& im = o.summary["results"]["rockfall"]["impacts"];
   if (!im.empty() && im[0].value("complete", false)) {
-    c.rn = im[0]["Rn_E"].get<double>(), c.rt = im[0]["Rt_E"].get<double>();
+    c.rn = num(im[0], "Rn_E"), c.rt = num(im[0], "Rt_E"); // -1: undefined (see its note)
     c.en = im[0]["e_normal"].get<double>();
     c.et = im[0]["e_tangential"].is_number() ? im[0]["e_tangential"].get<double>() : -1;
   }

@@ -52,6 +52,10 @@ void read_block(Table& t, RockfallScenario& s, const std::filesystem::path& base
   if (b.d_max < b.d_min) t.fail(*t.node("d_max"), "'d_max' in [block] must be >= d_min");
   if (has_dir && b.random) t.fail_here("[block]: shape = \"random\" needs a mesh");
   s.random_orientation = t.choice("orientation", "principal", {"principal", "random"}) == "random";
+  s.orientation_seed = std::uint64_t(t.integer("orientation_seed", 0, 0));
+  if (s.orientation_seed > 0 && !s.random_orientation)
+    t.fail(*t.node("orientation_seed"),
+           "'orientation_seed' in [block] needs orientation = \"random\"");
   t.finish();
 }
 
@@ -146,11 +150,24 @@ void read_drop(Table& t, RockfallScenario& s) {
     r.throw_velocity = {vel[0], vel[1], vel[2]};
   }
   r.drop_height = t.non_negative("height", 1.6);
+  const std::string launch = t.choice("launch", "drop", {"drop", "thesis", "field"});
+  s.launch = launch == "thesis"  ? RockfallLaunch::Thesis
+             : launch == "field" ? RockfallLaunch::Field
+                                 : RockfallLaunch::Drop;
+  if (s.launch != RockfallLaunch::Drop)
+    for (const char* k : {"incident_angle", "incident_speed"})
+      if (t.has(k))
+        t.fail(*t.node(k), std::string("'") + k + "' in [drop] does not apply with launch = \"" +
+                               launch + "\" (thesis: normal impact after a free fall from " +
+                               "'height'; field: the [field] test's incidence)");
+  if (terrain && s.launch != RockfallLaunch::Drop)
+    t.fail(*t.node("launch"), "'launch' in [drop] does not apply to a terrain");
   r.incident_angle = t.number("incident_angle", 90);
   if (!(r.incident_angle > 0 && r.incident_angle <= 90))
     t.fail(*t.node("incident_angle"),
            "'incident_angle' in [drop] must be in (0, 90] degrees from the bed surface");
   r.incident_speed = t.non_negative("incident_speed", 0);
+  s.drop_angle = r.incident_angle, s.drop_speed = r.incident_speed;
   if (r.incident_speed > 0 && r.incident_speed * r.incident_speed < 2 * r.gravity * r.drop_height)
     t.fail(*t.node("incident_speed"), "'incident_speed' in [drop] is below the free-fall speed "
                                       "from 'height' (sqrt(2 g h))");
@@ -162,7 +179,12 @@ void read_drop(Table& t, RockfallScenario& s) {
   r.duration = t.positive("duration", 2.0);
   r.max_impacts = int(t.integer("max_impacts", 0, 0));
   r.region_lengths = t.positive("region_lengths", 10);
-  r.safety_factor = t.fraction("safety_factor", 0.3);
+  r.min_rebound = t.non_negative("min_rebound", r.min_rebound);
+  r.analytic_flight = t.choice("flight", "analytic", {"analytic", "simulated"}) == "analytic";
+  // A bonded block runs at the safety step throughout (its internal modes, not the bed contact,
+  // set the step): 0.6 of the critical one; the A06 block is stable to 0.7 with Table 3's
+  // damping and fails at 0.8 (docs/ROCKFALL.md). A clump's step is set by contact_steps.
+  r.safety_factor = t.fraction("safety_factor", s.block.model == "bonded" ? 0.6 : 0.3);
   r.contact_steps = t.positive("contact_steps", r.contact_steps);
   r.threads = int(t.integer("threads", 0, 0));
   t.finish();
@@ -248,7 +270,43 @@ RockfallScenario parse_rockfall_scenario(const std::string& text, const std::str
     Table t(sub(root, "output", name, false), "[output]", name);
     read_output(t, s);
   }
+  apply_launch(s, s.launch);
   return s;
+}
+
+const char* launch_name(RockfallLaunch l) {
+  return l == RockfallLaunch::Thesis ? "thesis" : l == RockfallLaunch::Field ? "field" : "drop";
+}
+
+void apply_launch(RockfallScenario& s, RockfallLaunch l) {
+  RockfallSpec& r = s.spec;
+  s.launch = l;
+  switch (l) {
+  case RockfallLaunch::Drop:
+    r.incident_angle = s.drop_angle, r.incident_speed = s.drop_speed;
+    break;
+  case RockfallLaunch::Thesis: // sec. 4.2: free fall from the height, normal to the ground
+    r.incident_angle = 90, r.incident_speed = 0;
+    break;
+  case RockfallLaunch::Field:
+    if (!(s.field.incident_angle > 0 && s.field.incident_angle <= 90) ||
+        !(s.field.incident_speed > 0))
+      throw ScenarioError(s.path + ": launch = \"field\" needs [field] incident_angle in (0, 90] "
+                                   "and incident_speed > 0");
+    if (s.field.incident_speed * s.field.incident_speed < 2 * r.gravity * r.drop_height)
+      throw ScenarioError(s.path + ": [field] incident_speed is below the free-fall speed from "
+                                   "[drop] height (sqrt(2 g h)): lower the height");
+    r.incident_angle = s.field.incident_angle, r.incident_speed = s.field.incident_speed;
+    break;
+  }
+}
+
+void apply_orientation(RockfallScenario& s) {
+  s.spec.orientation = Quat{};
+  if (!s.random_orientation) return;
+  std::mt19937_64 g(s.orientation_seed > 0 ? s.orientation_seed : s.seed);
+  std::normal_distribution<double> n(0, 1);
+  s.spec.orientation = normalized(Quat{n(g), n(g), n(g), n(g)});
 }
 
 RockfallScenario load_rockfall_scenario(const std::string& path) {
@@ -367,11 +425,7 @@ nlohmann::json build_block(RockfallScenario& s) {
                                  : RockfallBlockKind::Bonded;
   if (b.kind == RockfallBlockKind::Sphere) b = equivalent_sphere(b);
   s.spec.block = b;
-  if (s.random_orientation) {
-    std::mt19937_64 g(s.seed);
-    std::normal_distribution<double> n(0, 1);
-    s.spec.orientation = normalized(Quat{n(g), n(g), n(g), n(g)});
-  }
+  apply_orientation(s);
   if (s.terrain.enabled && !s.spec.has_terrain()) {
     const auto t1 = std::chrono::steady_clock::now();
     geom::TerrainImportOptions to;
@@ -405,7 +459,13 @@ nlohmann::json run_rockfall_scenario(RockfallScenario& s, const RockfallOutput& 
   const nlohmann::json rep = build_block(s);
   RockfallOutcome o = run_rockfall(s.spec, out);
   nlohmann::json j = o.summary;
-  j["scenario"] = {{"path", s.path}, {"title", s.title}, {"seed", s.seed}};
+  j["scenario"] = {{"path", s.path},
+                   {"title", s.title},
+                   {"seed", s.seed},
+                   {"launch", launch_name(s.launch)},
+                   {"model", s.block.model},
+                   {"orientation", s.random_orientation ? "random" : "principal"},
+                   {"orientation_seed", s.orientation_seed > 0 ? s.orientation_seed : s.seed}};
   j["block_build"] = rep;
   const auto& first = j["results"]["rockfall"]["impacts"];
   nlohmann::json cmp;

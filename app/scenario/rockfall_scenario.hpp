@@ -50,13 +50,24 @@ struct RockfallTerrainRequest {
   double merge_angle = 10; // deg (engine/boundary/mesh_wall.hpp, rule 3)
 };
 
+// How the block meets the bed ([drop] launch; docs/ROCKFALL.md, "Incidence"):
+//   Drop   - as [drop] says: incident_angle (bed tilted), incident_speed, height;
+//   Thesis - thesis ch. IV sec. 4.2: a free fall from `height` (1.6 m) at an incident angle of
+//            0 deg from the vertical onto a horizontal bed (normal impact), whatever the field's;
+//   Field  - the field test's own incidence: [field] incident_angle and incident_speed.
+enum class RockfallLaunch { Drop, Thesis, Field };
+const char* launch_name(RockfallLaunch l);
+
 struct RockfallScenario {
   std::string path, title;
   std::uint64_t seed = 1;
   RockfallBlockRequest block;
   RockfallTerrainRequest terrain;
   bool random_orientation = false;
-  RockfallSpec spec; // everything but spec.block (see build_block)
+  std::uint64_t orientation_seed = 0; // 0: the scenario's seed
+  RockfallLaunch launch = RockfallLaunch::Drop;
+  double drop_angle = 90, drop_speed = 0; // [drop] incident_angle, incident_speed as given
+  RockfallSpec spec;                      // everything but spec.block (see build_block)
   RockfallField field;
   double history_interval = 0, snapshot_interval = 0;
 };
@@ -67,6 +78,13 @@ RockfallScenario parse_rockfall_scenario(const std::string& text, const std::str
 // Builds the block (reconstruction, fill) and the orientation, and loads the terrain mesh when
 // there is one; returns a report of it.
 nlohmann::json build_block(RockfallScenario& s);
+
+// Sets spec.incident_angle and spec.incident_speed for a launch (throws ScenarioError naming the
+// scenario when Field lacks [field] incident_angle or incident_speed).
+void apply_launch(RockfallScenario& s, RockfallLaunch l);
+
+// Sets spec.orientation from random_orientation and orientation_seed (uniform over rotations).
+void apply_orientation(RockfallScenario& s);
 
 // Runs the scenario's spec (block built) and adds the scenario, field values and comparison.
 nlohmann::json run_rockfall_scenario(RockfallScenario& s, const RockfallOutput& out);

@@ -360,9 +360,18 @@ RockfallSetup rockfall_setup(const RockfallSpec& s) {
   // Vertical fall by d closes the gap along n by d n_z: place the centre so the first contact
   // comes after a fall of drop_height, above the origin (the impact point).
   u.fall_distance = s.drop_height;
-  const double z = s.drop_height - lowest_along(s.block, q, u.normal) / u.normal.z;
+  const double v0 = start_speed(s);
+  double v = v0;
+  const double gap = s.approach_gap * s.block.equivalent_length();
+  if (s.analytic_flight && norm(s.spin) == 0 && s.drop_height > gap) {
+    // A rigid body without spin falls straight: leave out all but the last `gap` of the fall.
+    u.skipped_fall = s.drop_height - gap;
+    u.fall_distance = gap;
+    v = std::sqrt(v0 * v0 + 2 * s.gravity * u.skipped_fall);
+  }
+  const double z = u.fall_distance - lowest_along(s.block, q, u.normal) / u.normal.z;
   u.start = {0, 0, z};
-  u.velocity = {0, 0, -start_speed(s)};
+  u.velocity = {0, 0, -v};
   return u;
 }
 
@@ -418,10 +427,6 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
     BondParams bp = spec.bond;
     bp.name = "block";
     bp.extra[kParallelBondWelded] = spec.bond_welded ? 1 : 0;
-    double rmax = 0;
-    for (const auto& m : b.spheres)
-      rmax = std::max(rmax, m.radius);
-    if (bp.kr == 0) bp.kr = calib::parallel_bond_kr(bp, rmax); // for the critical step
     scene.bond_groups.push_back(bp);
     const int pb = bond_model_index("parallel_bond");
     if (pb < 0) throw SceneError("rockfall: the parallel_bond model is not registered");
@@ -486,6 +491,9 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
   // On a terrain the run-out is the point: no region limit (duration, rest, max_impacts).
   po.region_half = terrain ? 0 : 0.5 * spec.region_lengths * body.equivalent_length;
   po.rest_speed = spec.rest_speed;
+  po.min_rebound_height = spec.min_rebound * body.equivalent_length;
+  po.extrapolate_apex = spec.analytic_flight && !terrain;
+  po.bounding_radius = bounding_radius(b);
   std::vector<std::unique_ptr<Probe>> probes;
   probes.push_back(make_rockfall_probe(body, po));
 
@@ -542,6 +550,8 @@ RockfallOutcome run_rockfall(const RockfallSpec& spec, const RockfallOutput& out
                              {"start", {u.start.x, u.start.y, u.start.z}},
                              {"initial_velocity", {u.velocity.x, u.velocity.y, u.velocity.z}},
                              {"drop_height", spec.drop_height},
+                             {"flight", spec.analytic_flight ? "analytic" : "simulated"},
+                             {"free_fall_skipped", u.skipped_fall},
                              {"incident_angle_deg", spec.incident_angle},
                              {"bedrock",
                               {{"kn", spec.bedrock.kn},

@@ -58,6 +58,15 @@ struct RockfallSpec {
   double region_lengths = 10; // stop once the block is this many equivalent lengths (edge of
                               // the region) away from the first impact point, along the bed
   double rest_speed = 1e-3;   // m/s: at rest when in contact and slower than this
+  double min_rebound = 0.01;  // equivalent lengths: a lower rebound limit is a hop within the
+                              // impact (lab/rockfall_probe.hpp, min_rebound_height)
+  // Flight without contact is exact on paper for a rigid body: with analytic_flight the plane-bed
+  // run skips it at both ends. A block without spin starts approach_gap (equivalent lengths)
+  // above the first contact with the speed of its whole fall (same W_0, same arrival), and the
+  // last impact's rebound limit is carried analytically once the block rises clear of the bed
+  // (RockfallProbeOptions::extrapolate_apex). false: every step flown (videos, checks).
+  bool analytic_flight = true;
+  double approach_gap = 0.01;
   double gravity = 9.81;      // m/s^2
   double safety_factor = 0.3; // of the critical time step
   double time_step = 0;       // s; 0: t_c / contact_steps (see below), at most the safety step
@@ -89,11 +98,12 @@ RockfallBondSelection select_block_bonds(const std::vector<ClumpMember>& spheres
 
 // Drop geometry derived from the spec: the bedrock normal and the block's start.
 struct RockfallSetup {
-  Vec3 normal;          // bedrock normal (unit, up-slope side)
-  Vec3 start;           // initial centre of mass
-  Vec3 velocity;        // initial velocity
-  double fall_distance; // vertical distance to the first contact
-  Vec3 ground;          // terrain: the surface point under the release (plane: the origin)
+  Vec3 normal;             // bedrock normal (unit, up-slope side)
+  Vec3 start;              // initial centre of mass
+  Vec3 velocity;           // initial velocity
+  double fall_distance;    // vertical distance to the first contact (simulated)
+  double skipped_fall = 0; // m of free fall taken analytically (analytic_flight)
+  Vec3 ground;             // terrain: the surface point under the release (plane: the origin)
 };
 RockfallSetup rockfall_setup(const RockfallSpec& s);
 

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace rl {
@@ -40,6 +41,17 @@ struct RockfallProbeOptions {
   int max_impacts = 0;
   double region_half = 0;   // m along the bed from the first impact point; 0: no limit
   double rest_speed = 1e-3; // m/s
+  // A rebound limit reached less than this above the separation (centre of mass, along the
+  // normal) is a hop within the impact, not a bounce: a block rocking from one corner onto the
+  // next lifts its centre by micrometres between the two strikes (the lab: 1 % of the
+  // equivalent length). 0: every rebound limit ends the impact.
+  double min_rebound_height = 0; // m
+  // The last impact (max_impacts) on a plane bed: once the block is rising clear of the bed
+  // (centre of mass more than bounding_radius above it, so no part can touch before the top of
+  // the bounce) the rebound limit is carried there analytically (ballistic centre of mass,
+  // rotation and internal energy unchanged) instead of flying to it step by step.
+  bool extrapolate_apex = false;
+  double bounding_radius = 0; // m, about the centre of mass
 };
 
 // Kinematic and energy state of the block at one instant (the ledger time).
@@ -47,21 +59,32 @@ struct RockfallSample {
   double t = 0;
   Vec3 x, v, w;          // centre of mass, its velocity, angular velocity (clump)
   double vn = 0, vt = 0; // normal (> 0: away from the bed) and tangential speed
-  double ek = 0, ekn = 0, ekt = 0, ekr = 0; // Eq. 6 and its split
-  double es = 0, eb = 0, ef = 0;            // Eq. 7, Eq. 5, dissipated
-  double total = 0;                         // E_k + E_s + E_b + E_f (Eq. 4 left side)
-  int contacts = 0;                         // touching members on the bedrock
+  double ek = 0, ekn = 0, ekt = 0, ekr = 0; // Eq. 6 and its split (ekr: rigid rotation)
+  // A deformable (bonded) block's internal kinetic energy: E_k beyond the translation of the
+  // centre of mass and the rigid rotation (1/2 L . I^-1 L); 0 for a clump or a sphere.
+  double ekv = 0;
+  double es = 0, eb = 0, ef = 0; // Eq. 7, Eq. 5, dissipated
+  double total = 0;              // E_k + E_s + E_b + E_f (Eq. 4 left side)
+  int contacts = 0;              // touching members on the bedrock
 };
 
 struct RockfallImpact {
   RockfallSample p1, compression, p2, p3;
   bool compression_found = false, complete = false;
-  int separations = 0;      // > 1: the block touched again before the rebound limit (chatter)
-  double e_n = 0, e_t = -1; // velocity ratios (e_t < 0: undefined, no tangential incidence)
+  int separations = 0;            // > 1: the block touched again before the rebound limit (chatter)
+  int hops = 0;                   // rebound limits below min_rebound_height taken into the impact
+  bool apex_extrapolated = false; // p3 carried analytically from apex_from (see options)
+  double apex_from = 0;           // s: the state the rebound limit was carried from
+  double e_n = 0, e_t = -1;       // velocity ratios (e_t < 0: undefined, no tangential incidence)
   double rn_energy = 0, rt_energy = 0; // Eqs. 10-11
-  double eb3 = 0;                      // tangential gravity work in flight, removed (see .cpp)
-  Vec3 normal;                         // the normal the impact is split along (unit)
-  Vec3 normal_sum;                     // terrain: sum of F.n_k n_k over the contact steps, N
+  // Eq. 10's (11's) numerator below zero: the coefficient is undefined (reported null with
+  // `note`), never clamped to a silent 0.
+  bool rn_defined = true, rt_defined = true;
+  double rn_numerator = 0, rt_numerator = 0; // J
+  std::string note;
+  double eb3 = 0;  // tangential gravity work in flight, removed (see .cpp)
+  Vec3 normal;     // the normal the impact is split along (unit)
+  Vec3 normal_sum; // terrain: sum of F.n_k n_k over the contact steps, N
 };
 
 class RockfallProbe : public Probe {
@@ -86,6 +109,13 @@ private:
   void accumulate_normal(const Simulation& sim, RockfallImpact& im);
   void follow_normal(const Simulation& sim, RockfallSample& s);
   void finish_impact(RockfallImpact& im) const;
+  void end_impact(RockfallImpact& im);
+  bool apex_reachable_analytically(const Simulation& sim, const RockfallImpact& im) const;
+  RockfallSample carried_to_apex(const RockfallSample& s) const;
+  double rigid_rotation_energy(const Simulation& sim, const Vec3& xc, const Vec3& vc, double back,
+                               Vec3* omega = nullptr) const;
+  bool deformable() const { return body_.clump < 0 && body_.particles.size() > 1; }
+  double coefficient_strain(const RockfallSample& s) const { return deformable() ? 0 : s.es; }
 
   enum class Phase { FreeFall, Contact, Flight };
   RockfallBody body_;

@@ -188,12 +188,14 @@ TEST(RockfallBonded, FreeFlightKeepsItsShape) {
 // (d) One impact at 1 m/s on the smooth bed, edge first: the ledger closes (Eq. 4, 0.1 % of
 // W_0) through the bonded block's impact, it rebounds as one body (unbreakable bonds, the thesis'
 // assumption, sec. 4.2), and its coefficients are set beside the rigid clump's of the same
-// spheres, mass, inertia and dashpot convention. The two differ by what the impact dissipates:
-// by the ledger, R_n^2 + R_t^2 = 1 - D / E_1 + E_s3 / E_1 (Eqs. 10-11 on a horizontal bed, D the
-// dissipation up to separation, E_s3 the block's internal strain energy at the rebound limit),
-// and the compliant block slides less on the bed than the rigid one (measured: dissipated up to
-// separation 0.37 vs 0.49 of E_1, of which bed friction 0.32 vs 0.43; R_n^E 0.43 vs 0.30;
-// docs/ROCKFALL.md). Both blocks carry Table 3's damping (bed and, bonded, bonded pairs).
+// spheres, mass, inertia and dashpot convention. The two differ by what the impact takes out of
+// the rigid-body motion: by the ledger, R_n^2 + R_t^2 = 1 - (D_2 + E_int,2) / E_1 (Eqs. 10-11 on
+// a horizontal bed with rigid-body kinetic energies, D_2 the dissipation up to separation, E_int,2
+// the bonded block's internal vibration then: kinetic beyond translation and rigid rotation, plus
+// bond strain; 0 for the clump), and the compliant block slides less on the bed than the rigid
+// one (measured: dissipated up to separation 0.37 vs 0.49 of E_1, of which bed friction 0.32 vs
+// 0.43; R_n^E 0.38 vs 0.30; docs/ROCKFALL.md). Both blocks carry Table 3's damping (bed and,
+// bonded, bonded pairs).
 TEST(RockfallBonded, ImpactLedgerClosesAndComparesWithTheClump) {
   double rn[2] = {0, 0}, loss[2] = {0, 0};
   for (int model = 0; model < 2; ++model) {
@@ -213,16 +215,20 @@ TEST(RockfallBonded, ImpactLedgerClosesAndComparesWithTheClump) {
     const auto& en = o.summary["energy"];
     const double e1 = im["first_contact"]["Ek"].get<double>();
     loss[model] = im["separation"]["Ef"].get<double>() / e1; // D up to separation
-    const double es3 = im["rebound_limit"]["Es"].get<double>() / e1;
+    const auto& sep = im["separation"];
+    const double internal = (sep["Es"].get<double>() + sep["Ek_internal"].get<double>()) / e1;
     std::printf("%s: Rn_E %.4f Rt_E %.4f e_n %.4f, contact %.3g ms, ledger max %.2e W0, %llu "
-                "steps; of E_1: viscous %.4f, friction %.4f, E_s3 %.4f\n",
+                "steps; of E_1: viscous %.4f, friction %.4f, internal at separation %.4f\n",
                 model == 0 ? "bonded" : "clump ", rn[model], rt, im["e_normal"].get<double>(),
                 1e3 * im["contact_duration"].get<double>(),
                 rf["ledger_closure_relative_to_W0"].get<double>(), (unsigned long long)o.steps,
                 en["dissipated_viscous"].get<double>() / e1,
-                en["dissipated_friction"].get<double>() / e1, es3);
+                en["dissipated_friction"].get<double>() / e1, internal);
     EXPECT_LT(rf["ledger_closure_relative_to_W0"].get<double>(), 1e-3);
-    EXPECT_NEAR(rn[model] * rn[model] + rt * rt, 1 - loss[model] + es3, 2e-3);
+    EXPECT_NEAR(rn[model] * rn[model] + rt * rt, 1 - loss[model] - internal, 2e-3);
+    if (model == 1) {
+      EXPECT_LT(internal, 1e-6); // a rigid clump has no internal energy
+    }
     if (model == 0) {
       EXPECT_EQ(o.summary["block"]["bonded"]["bonds_broken"].get<int>(), 0);
       const auto& ac = o.summary["block"]["bonded"]["after_first_contact"];
@@ -243,3 +249,34 @@ TEST(RockfallBonded, ImpactLedgerClosesAndComparesWithTheClump) {
 }
 
 } // namespace
+
+// (e) The analytic flight on a deformable block: the rebound limit carried along the parabola
+// once the block is clear of the bed gives the coefficients of the run flown to its apex, because
+// Eqs. 10-11 count the block's rigid-body kinetic energy (its vibration, still ringing in the
+// flown run at the apex, is a loss either way), in a fraction of the steps.
+TEST(RockfallBonded, CarriedApexGivesTheFlownCoefficients) {
+  RockfallSpec s = lattice_drop(RockfallBlockKind::Bonded, 1e7);
+  s.gravity = 50;        // m/s^2: an 8 ms flight to the apex instead of 40 ms (the test's cost)
+  s.drop_height = 0.001; // 1 mm, arriving at 1 m/s
+  s.incident_speed = 1.0;
+  s.max_impacts = 1;
+  s.duration = 0.5;
+  s.approach_gap = 1e9; // the same fall in both runs
+  RockfallSpec flown = s;
+  flown.analytic_flight = false;
+  const auto a = run_rockfall(flown), c = run_rockfall(s);
+  const auto &ia = a.summary["results"]["rockfall"]["impacts"][0],
+             &ic = c.summary["results"]["rockfall"]["impacts"][0];
+  ASSERT_TRUE(ia["complete"].get<bool>() && ic["complete"].get<bool>());
+  EXPECT_TRUE(ic["rebound_limit_extrapolated"].get<bool>());
+  std::printf("flown %llu steps: Rn_E %.6f Rt_E %.6f (internal at the apex %.3g J); carried %llu "
+              "steps: Rn_E %.6f Rt_E %.6f (from t = %.4g s)\n",
+              (unsigned long long)a.steps, ia["Rn_E"].get<double>(), ia["Rt_E"].get<double>(),
+              ia["rebound_limit"]["Ek_internal"].get<double>() +
+                  ia["rebound_limit"]["Es"].get<double>(),
+              (unsigned long long)c.steps, ic["Rn_E"].get<double>(), ic["Rt_E"].get<double>(),
+              ic["rebound_limit_carried_from_time"].get<double>());
+  EXPECT_NEAR(ic["Rn_E"].get<double>(), ia["Rn_E"].get<double>(), 1e-4);
+  EXPECT_NEAR(ic["Rt_E"].get<double>(), ia["Rt_E"].get<double>(), 1e-4);
+  EXPECT_LT(c.steps, a.steps);
+}

@@ -46,6 +46,7 @@ const nlohmann::json& first_impact(const nlohmann::json& summary) {
 TEST(RockfallTerrain, TwoTrianglePlaneMatchesThePlaneWall) {
   for (double zeta : {0.0, 0.09}) {
     RockfallSpec plane = sphere_spec(zeta, 0.14, 0.6);
+    plane.analytic_flight = false; // flown step by step, as on the mesh (no analytic flight there)
     RockfallSpec mesh = plane;
     mesh.terrain = two_triangles();
     const auto p = run_rockfall(plane), m = run_rockfall(mesh);
@@ -88,7 +89,8 @@ TEST(RockfallTerrain, InclinedMeshPlaneMatchesTheTiltedPlaneWall) {
     plane.incident_angle = 60; // the wall tilted by 30 deg about y
     plane.drop_height = 0.3;
     plane.max_impacts = block == 0 ? 1 : 2;
-    plane.region_lengths = 100; // the second impact is further down the slope
+    plane.region_lengths = 100;    // the second impact is further down the slope
+    plane.analytic_flight = false; // flown step by step, as on the mesh
     RockfallSpec mesh = plane;
     mesh.incident_angle = 90;
     mesh.terrain = inclined_plane(tilt, 3.0);
