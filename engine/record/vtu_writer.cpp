@@ -108,6 +108,68 @@ void write_contacts_vtp(const std::string& path, const Simulation& sim) {
   write_file(path, x.str(), "</VTKFile>\n", a);
 }
 
+void write_points_vtu(const std::string& path, double time, const std::vector<double>& pos,
+                      const std::vector<std::int64_t>& id, const std::vector<double>& radius,
+                      const std::vector<VtkArray>& point_data) {
+  const std::size_t n = radius.size();
+  if (pos.size() != 3 * n || id.size() != n)
+    throw std::invalid_argument("write_points_vtu: " + path +
+                                ": pos, id and radius differ in size");
+  Appended a;
+  std::ostringstream x;
+  x << header("UnstructuredGrid") << "<UnstructuredGrid>\n<FieldData>\n"
+    << a.array("Float64", "TIME", 1, std::vector<double>{time}) << "</FieldData>\n";
+  x << "<Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n << "\">\n<PointData>\n";
+  x << a.array("Int64", "id", 1, id) << a.array("Float64", "radius", 1, radius);
+  for (const auto& d : point_data) {
+    if (d.values.size() != n * std::size_t(d.components))
+      throw std::invalid_argument("write_points_vtu: " + path + ": array '" + d.name +
+                                  "' has the wrong size");
+    x << a.array("Float64", d.name, d.components, d.values);
+  }
+  x << "</PointData>\n<Points>\n" << a.array("Float64", "Points", 3, pos) << "</Points>\n";
+  std::vector<std::int64_t> conn(n), offs(n);
+  for (std::size_t k = 0; k < n; ++k)
+    conn[k] = std::int64_t(k), offs[k] = std::int64_t(k + 1);
+  x << "<Cells>\n"
+    << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
+    << a.array("UInt8", "types", 1, std::vector<std::uint8_t>(n, 1 /* VTK_VERTEX */))
+    << "</Cells>\n</Piece>\n</UnstructuredGrid>\n";
+  write_file(path, x.str(), "</VTKFile>\n", a);
+}
+
+void write_lines_vtp(const std::string& path, double time, const std::vector<double>& pos,
+                     const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j,
+                     const std::vector<VtkArray>& cell_data) {
+  const std::size_t n = i.size();
+  if (j.size() != n) throw std::invalid_argument("write_lines_vtp: " + path + ": i and j differ");
+  std::vector<std::int64_t> conn, offs;
+  conn.reserve(2 * n);
+  offs.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    conn.push_back(i[k]);
+    conn.push_back(j[k]);
+    offs.push_back(std::int64_t(conn.size()));
+  }
+  Appended a;
+  std::ostringstream x;
+  x << header("PolyData") << "<PolyData>\n<FieldData>\n"
+    << a.array("Float64", "TIME", 1, std::vector<double>{time}) << "</FieldData>\n";
+  x << "<Piece NumberOfPoints=\"" << pos.size() / 3 << "\" NumberOfVerts=\"0\" NumberOfLines=\""
+    << n << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<CellData>\n";
+  for (const auto& d : cell_data) {
+    if (d.values.size() != n * std::size_t(d.components))
+      throw std::invalid_argument("write_lines_vtp: " + path + ": array '" + d.name +
+                                  "' has the wrong size");
+    x << a.array("Float64", d.name, d.components, d.values);
+  }
+  x << "</CellData>\n<Points>\n" << a.array("Float64", "Points", 3, pos) << "</Points>\n";
+  x << "<Lines>\n"
+    << a.array("Int64", "connectivity", 1, conn) << a.array("Int64", "offsets", 1, offs)
+    << "</Lines>\n</Piece>\n</PolyData>\n";
+  write_file(path, x.str(), "</VTKFile>\n", a);
+}
+
 void PvdWriter::add(double time, const std::string& file) {
   entries_.emplace_back(time, file);
   std::ofstream f(path_);

@@ -3,6 +3,7 @@
 // Written directly (raw appended binary) so that the engine needs no VTK.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,24 @@ class Simulation;
 
 void write_particles_vtu(const std::string& path, const Simulation& sim);
 void write_contacts_vtp(const std::string& path, const Simulation& sim);
+
+// A named Float64 data array of a lab's own VTK file (n tuples of `components` values).
+struct VtkArray {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;
+};
+
+// Points (e.g. particle centres) as an UnstructuredGrid of vertices with point data `id`,
+// `radius` and the given arrays, in the particle snapshot's format (docs/OUTPUTS.md), so that
+// render/ reads it like a snapshot. `pos` holds 3 values per point.
+void write_points_vtu(const std::string& path, double time, const std::vector<double>& pos,
+                      const std::vector<std::int64_t>& id, const std::vector<double>& radius,
+                      const std::vector<VtkArray>& point_data);
+// Line cells between points i[k] and j[k] (e.g. bonded pairs) with the given cell data.
+void write_lines_vtp(const std::string& path, double time, const std::vector<double>& pos,
+                     const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j,
+                     const std::vector<VtkArray>& cell_data);
 
 class PvdWriter {
 public:
