@@ -82,6 +82,24 @@ Scene prepared_triaxial_scene(const Specimen& s, const TriaxialSpec& spec,
 
 namespace triaxial_lab {
 
+namespace {
+// The spec's observer in rl::run's probe list (which owns its probes).
+class ObserverRef : public Probe {
+public:
+  explicit ObserverRef(std::shared_ptr<LoadingObserver> o) : o_(std::move(o)) {}
+  std::string name() const override { return o_->name(); }
+  void on_start(const Simulation& s) override { o_->on_start(s); }
+  void on_step(const Simulation& s) override { o_->on_step(s); }
+  bool wants_stop() const override { return o_->wants_stop(); }
+  void columns(std::vector<std::string>& c) const override { o_->columns(c); }
+  void values(const Simulation& s, std::vector<double>& v) const override { o_->values(s, v); }
+  nlohmann::json results(const Simulation& s) const override { return o_->results(s); }
+
+private:
+  std::shared_ptr<LoadingObserver> o_;
+};
+} // namespace
+
 double servo_error(const std::vector<Wall>& walls, double target) {
   double e = 0;
   for (const auto& w : walls)
@@ -371,9 +389,11 @@ TriaxialOutcome drive_loading(Simulation& sim, std::unique_ptr<LoadingProbe> loa
           std::ceil(1.2 * spec.max_strain /
                     (spec.strain_rate > 0 ? spec.strain_rate * sim.dt() : spec.strain_per_step))) +
       10;
+  if (spec.observer) spec.observer->attach(*probe);
   if (!out_dir.empty()) {
     std::vector<std::unique_ptr<Probe>> probes;
     probes.push_back(std::move(loading));
+    if (spec.observer) probes.push_back(std::make_unique<ObserverRef>(spec.observer));
     RunOptions opt;
     opt.max_steps = max_steps;
     opt.history_interval = double(spec.record_every) * sim.dt();
@@ -390,11 +410,14 @@ TriaxialOutcome drive_loading(Simulation& sim, std::unique_ptr<LoadingProbe> loa
     return out;
   }
   probe->on_start(sim);
+  if (spec.observer) spec.observer->on_start(sim);
   for (std::uint64_t k = 0; k < max_steps && !probe->wants_stop(); ++k) {
     sim.step();
     probe->on_step(sim);
+    if (spec.observer) spec.observer->on_step(sim);
   }
   out.summary[probe->name()] = probe->results(sim);
+  if (spec.observer) out.summary["results"][spec.observer->name()] = spec.observer->results(sim);
   out.summary["consolidation_steps"] = setup_steps;
   if (!prepared.is_null()) out.summary["prepared_scene"] = prepared;
   out.summary["particles"] = sim.particles().size();

@@ -35,6 +35,10 @@ class Simulation;
 // TrueTriaxial (cuboid specimens only, Sect. 5.3): sigma_3 on the x walls, sigma_2 on the y walls.
 enum class TriaxialPath { Compression, Uniaxial, LateralExtension, AxialExtension, TrueTriaxial };
 
+namespace triaxial_lab {
+class LoadingObserver;
+}
+
 struct TriaxialSpec {
   TriaxialPath path = TriaxialPath::Compression;
   double sigma3 = 5e6;                   // Pa, confining stress (compression path)
@@ -62,6 +66,9 @@ struct TriaxialSpec {
   // Simulation is made from it: a lab changes the specimen there (e.g. apply_bedding,
   // lab/bedding.hpp). What it returns (unless null) goes in the summary as "prepared_scene".
   std::function<nlohmann::json(Scene&)> prepare_scene;
+  // Watches the loading beside its probe (the anisotropy lab keeps the positions at the peak for
+  // F_coe, Eq. II.11). None by default; one observer serves one test.
+  std::shared_ptr<triaxial_lab::LoadingObserver> observer;
 };
 
 // One record of the loading. Cylinder: eps_l radial, sigma2 = sigma3, eps_2 = eps_l. Cuboid:
@@ -78,6 +85,13 @@ namespace triaxial_lab {
 class LoadingProbe : public Probe {
 public:
   virtual const std::vector<TriaxialRecord>& records() const = 0;
+};
+
+// Runs beside a loading probe, called as a probe after it every step (history columns, results
+// in summary.json "results" under its name); `attach` hands it the loading before the first step.
+class LoadingObserver : public Probe {
+public:
+  virtual void attach(const LoadingProbe& loading) = 0;
 };
 
 // Peak of the deviator in the loading direction and the post-peak stop (both loadings): stop
