@@ -35,6 +35,8 @@ add_library(rocklab_engine STATIC
   lab/fracture_geometry.cpp
   lab/bedding.cpp
   lab/injection.cpp
+  lab/anisotropy.cpp
+  lab/anisotropy_sweep.cpp
 )
 # The rockfall lab (added while it is being written: only when its files are there).
 foreach(src lab/rockfall.cpp lab/rockfall_probe.cpp)
