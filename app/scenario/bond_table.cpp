@@ -39,29 +39,34 @@ BondParams table_iii1_bond_defaults() {
 }
 
 void read_bond_table(Table& t, TriaxialSpec& ts, double R, const BondParams& d) {
+  ts.model = "new_bond";
+  ts.bond.name = "matrix";
+  read_bond_table(t, ts.model, ts.bond, R, d);
+}
+
+void read_bond_table(Table& t, std::string& model, BondParams& b, double R, const BondParams& d) {
   std::vector<std::string> models;
   for (std::size_t k = 0; k < kBondModelCount; ++k)
     models.push_back(bond_model_name(k));
-  ts.model = t.choice("model", "new_bond", models);
-  BondParams& b = ts.bond;
-  b.name = "matrix";
+  model = t.choice("model", model, models);
+  const std::string& where = t.where();
   // Stiffness: given directly, or from Eq. 6 with E_c (and k_r) and the grades' mean radius.
   if (t.has("E_c")) {
-    if (t.has("kn")) t.fail(*t.node("kn"), "[bond]: give either 'kn' or 'E_c' (Eq. 6), not both");
+    if (t.has("kn")) t.fail(*t.node("kn"), where + ": give either 'kn' or 'E_c' (Eq. 6), not both");
     b.kn = calib::normal_stiffness(t.positive("E_c", 0), R);
     b.ks = calib::shear_stiffness(b.kn, t.positive("k_r", 1.0));
   } else {
     b.kn = t.positive("kn", d.kn);
     b.ks = t.non_negative("ks", b.kn * (d.ks / d.kn));
   }
-  b.beta_n = t.non_negative("damping_normal", 0);
-  b.beta_s = t.non_negative("damping_shear", 0);
+  b.beta_n = t.non_negative("damping_normal", d.beta_n);
+  b.beta_s = t.non_negative("damping_shear", d.beta_s);
   // Strengths: given as forces, or from Eq. 7 with the cement's stresses sigma_c, tau_c (Pa):
   // phi_nt = 4 sigma_c R^2, phi_s = 4 tau_c R^2 (so a rescaled specimen keeps its strength).
   for (const auto& [force, stress] : {std::pair{"phi_nt", "sigma_c"}, std::pair{"phi_s", "tau_c"}})
     if (t.has(force) && t.has(stress))
-      t.fail(*t.node(stress), std::string("[bond]: give either '") + force + "' or '" + stress +
-                                  "' (Eq. 7), not both");
+      t.fail(*t.node(stress),
+             where + ": give either '" + force + "' or '" + stress + "' (Eq. 7), not both");
   b.phi_nt = t.has("sigma_c") ? calib::tensile_strength(t.positive("sigma_c", 0), R)
                               : t.non_negative("phi_nt", d.phi_nt);
   b.phi_s = t.has("tau_c") ? calib::shear_strength(t.positive("tau_c", 0), R)
@@ -70,14 +75,15 @@ void read_bond_table(Table& t, TriaxialSpec& ts, double R, const BondParams& d) 
   b.tan_phi2 = t.non_negative("tan_phi2", d.tan_phi2);
   b.phi_ncr = t.non_negative("phi_ncr", d.phi_ncr);
   b.tan_phi_r = t.non_negative("tan_phi_r", d.tan_phi_r);
-  b.residual_single_friction = t.choice("residual", "eq5", {"eq5", "single"}) == "single";
-  b.radius_multiplier = t.positive("radius_multiplier", 1.0);
-  b.kn_bar = t.non_negative("kn_bar", 0);
-  b.ks_bar = t.non_negative("ks_bar", 0);
-  b.sigma_bar = t.non_negative("sigma_bar", 0);
-  b.tau_bar = t.non_negative("tau_bar", 0);
-  if (ts.model == "parallel_bond" && !(b.kn_bar > 0 && b.sigma_bar > 0 && b.tau_bar > 0))
-    t.fail_here("[bond]: parallel_bond needs kn_bar, sigma_bar and tau_bar > 0");
+  b.residual_single_friction = t.choice("residual", d.residual_single_friction ? "single" : "eq5",
+                                        {"eq5", "single"}) == "single";
+  b.radius_multiplier = t.positive("radius_multiplier", d.radius_multiplier);
+  b.kn_bar = t.non_negative("kn_bar", d.kn_bar);
+  b.ks_bar = t.non_negative("ks_bar", d.ks_bar);
+  b.sigma_bar = t.non_negative("sigma_bar", d.sigma_bar);
+  b.tau_bar = t.non_negative("tau_bar", d.tau_bar);
+  if (model == "parallel_bond" && !(b.kn_bar > 0 && b.sigma_bar > 0 && b.tau_bar > 0))
+    t.fail_here(where + ": parallel_bond needs kn_bar, sigma_bar and tau_bar > 0");
   t.finish();
 }
 

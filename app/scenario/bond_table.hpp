@@ -13,6 +13,11 @@ namespace rl {
 // tan_phi_r.
 void read_bond_table(lab_toml::Table& t, TriaxialSpec& ts, double mean_radius,
                      const BondParams& defaults);
+// The same for any bond table ([bond], or a lab's [matrix] / [joint]): `model` defaults to its
+// value on entry; damping, residual and the parallel bond keys also default to `defaults`'.
+// Messages name the table (t.where()). Ends with t.finish().
+void read_bond_table(lab_toml::Table& t, std::string& model, BondParams& b, double mean_radius,
+                     const BondParams& defaults);
 
 // Ch. I Table 1 (new bond; tan_phi1/tan_phi2 read as the text says, docs/TRIAXIAL.md).
 BondParams table1_bond_defaults();

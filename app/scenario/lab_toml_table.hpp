@@ -57,6 +57,12 @@ public:
       fail(*t_.get(k), "'" + k + "' in " + where_ + " must be in (0, 1)");
     return v;
   }
+  bool boolean(const std::string& k, bool def) {
+    const toml::node* n = get(k);
+    if (!n) return def;
+    if (!n->is_boolean()) fail(*n, "'" + k + "' in " + where_ + " must be true or false");
+    return n->value<bool>().value();
+  }
   long integer(const std::string& k, long def, long min) {
     const toml::node* n = get(k);
     if (!n) return def;
@@ -92,6 +98,7 @@ public:
     return out;
   }
   const toml::node* node(const std::string& k) { return t_.get(k); }
+  const std::string& where() const { return where_; } // "[bond]", ...
   [[noreturn]] void fail(const toml::node& n, const std::string& msg) const {
     throw ScenarioError(file_ + ":" + std::to_string(n.source().begin.line) + ": " + msg);
   }

@@ -14,12 +14,10 @@
 
 namespace rl {
 
-namespace {
-
 using lab_toml::sub;
 using lab_toml::Table;
 
-void read_specimen(Table& t, TriaxialScenario& s) {
+void read_specimen_table(Table& t, TriaxialScenario& s) {
   SpecimenSpec& p = s.specimen;
   s.specimen_file = t.choice("file", "", {});
   s.save_file = t.choice("save", "", {});
@@ -60,6 +58,29 @@ void read_specimen(Table& t, TriaxialScenario& s) {
   t.finish();
 }
 
+void read_loading_keys(Table& t, TriaxialSpec& p) {
+  p.grain_friction = t.non_negative("grain_friction", p.grain_friction);
+  p.wall_stiffness_ratio = t.positive("wall_stiffness_ratio", p.wall_stiffness_ratio);
+  p.mass_scale = t.positive("mass_scale", p.mass_scale);
+  p.local_damping = t.non_negative("local_damping", p.local_damping);
+  if (p.local_damping >= 1)
+    t.fail(*t.node("local_damping"), "'local_damping' in " + t.where() + " must be < 1");
+  p.safety_factor = t.fraction("safety_factor", p.safety_factor);
+  p.strain_per_step = t.positive("strain_per_step", p.strain_per_step);
+  p.strain_rate = t.non_negative("strain_rate", 0);
+  p.stop_fraction = t.fraction("stop_fraction", p.stop_fraction);
+  p.post_peak_strain = t.non_negative("post_peak_strain", p.post_peak_strain);
+  p.max_strain = t.positive("max_strain", p.max_strain);
+  p.consolidation_tolerance = t.fraction("consolidation_tolerance", p.consolidation_tolerance);
+  p.max_consolidation_steps =
+      std::uint64_t(t.integer("max_consolidation_steps", long(p.max_consolidation_steps), 1));
+  p.record_every = std::uint64_t(t.integer("record_every", long(p.record_every), 1));
+  p.snapshot_every = std::uint64_t(t.integer("snapshot_every", 0, 0));
+  p.threads = int(t.integer("threads", 0, 0));
+}
+
+namespace {
+
 void read_test(Table& t, TriaxialScenario& s) {
   TriaxialSpec& p = s.test;
   const std::string path = t.choice(
@@ -97,24 +118,7 @@ void read_test(Table& t, TriaxialScenario& s) {
   if (p.path == TriaxialPath::Uniaxial && s.specimen.shape == SpecimenShape::Cuboid)
     t.fail(*t.node("path"), "path = \"uniaxial\" in [test] drives cylinder specimens only (a "
                             "cuboid needs sigma3 > 0)");
-  p.grain_friction = t.non_negative("grain_friction", p.grain_friction);
-  p.wall_stiffness_ratio = t.positive("wall_stiffness_ratio", p.wall_stiffness_ratio);
-  p.mass_scale = t.positive("mass_scale", p.mass_scale);
-  p.local_damping = t.non_negative("local_damping", p.local_damping);
-  if (p.local_damping >= 1)
-    t.fail(*t.node("local_damping"), "'local_damping' in [test] must be < 1");
-  p.safety_factor = t.fraction("safety_factor", p.safety_factor);
-  p.strain_per_step = t.positive("strain_per_step", p.strain_per_step);
-  p.strain_rate = t.non_negative("strain_rate", 0);
-  p.stop_fraction = t.fraction("stop_fraction", p.stop_fraction);
-  p.post_peak_strain = t.non_negative("post_peak_strain", p.post_peak_strain);
-  p.max_strain = t.positive("max_strain", p.max_strain);
-  p.consolidation_tolerance = t.fraction("consolidation_tolerance", p.consolidation_tolerance);
-  p.max_consolidation_steps =
-      std::uint64_t(t.integer("max_consolidation_steps", long(p.max_consolidation_steps), 1));
-  p.record_every = std::uint64_t(t.integer("record_every", long(p.record_every), 1));
-  p.snapshot_every = std::uint64_t(t.integer("snapshot_every", 0, 0));
-  p.threads = int(t.integer("threads", 0, 0));
+  read_loading_keys(t, p);
   s.specimen.threads = p.threads;
   t.finish();
 }
@@ -144,7 +148,7 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
     s.title = t->value<std::string>().value();
   }
   Table spec(sub(root, "specimen", file, true), "[specimen]", file);
-  read_specimen(spec, s);
+  read_specimen_table(spec, s);
   Table test(sub(root, "test", file, false), "[test]", file);
   read_test(test, s);
   Table bond(sub(root, "bond", file, true), "[bond]", file);

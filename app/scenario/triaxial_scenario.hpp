@@ -31,4 +31,14 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
 // gap_ratio or coordination (then its pairs are chosen again, select_bond_pairs).
 Specimen scenario_specimen(const TriaxialScenario& s);
 
+// The readers of the triaxial scenario's tables, for the labs built on the cube lab
+// (anisotropy_scenario.cpp). Table is scenario/lab_toml_table.hpp's checked TOML table.
+namespace lab_toml {
+class Table;
+}
+// [specimen]: every key, then finish() (unknown keys refused); a lab reads its own keys first.
+void read_specimen_table(lab_toml::Table& t, TriaxialScenario& s);
+// The loading keys of [test] (rate, damping, stop, consolidation, records, threads); no finish().
+void read_loading_keys(lab_toml::Table& t, TriaxialSpec& p);
+
 } // namespace rl
