@@ -6,6 +6,7 @@ add_library(rocklab_scenario STATIC
   scenario/triaxial_scenario.cpp
   scenario/bond_table.cpp
   scenario/hydrofrac_scenario.cpp
+  scenario/anisotropy_scenario.cpp
 )
 target_include_directories(rocklab_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab_scenario PUBLIC rocklab_engine PkgConfig::TOMLPP)
@@ -67,6 +68,7 @@ add_executable(rocklab
   cli/cmd_sweep.cpp
   cli/study_common.cpp
   cli/cmd_hydrofrac.cpp
+  cli/cmd_anisotropy.cpp
 )
 target_include_directories(rocklab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rocklab PRIVATE rocklab_scenario rocklab_engine rocklab_study CLI11::CLI11)

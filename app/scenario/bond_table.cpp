@@ -11,6 +11,13 @@ namespace rl {
 
 using lab_toml::Table;
 
+double mean_grade_radius(const SpecimenSpec& sp) {
+  double rs = 0, fs = 0;
+  for (std::size_t k = 0; k < sp.grades.radius.size(); ++k)
+    rs += sp.grades.radius[k] * sp.grades.fraction[k], fs += sp.grades.fraction[k];
+  return rs / fs;
+}
+
 BondParams table1_bond_defaults() {
   BondParams b;
   b.kn = b.ks = 1.516e9;

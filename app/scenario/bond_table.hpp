@@ -19,6 +19,9 @@ void read_bond_table(lab_toml::Table& t, TriaxialSpec& ts, double mean_radius,
 void read_bond_table(lab_toml::Table& t, std::string& model, BondParams& b, double mean_radius,
                      const BondParams& defaults);
 
+// R of Eqs. 6-7: the specimen grades' mean radius (by their fractions).
+double mean_grade_radius(const SpecimenSpec& sp);
+
 // Ch. I Table 1 (new bond; tan_phi1/tan_phi2 read as the text says, docs/TRIAXIAL.md).
 BondParams table1_bond_defaults();
 // Ch. III Table III.1 as printed (k_n 7.6e8, k_s 5.1e8 N/m; docs/HYDROFRAC.md on why 2D discs of

@@ -152,12 +152,7 @@ TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::str
   Table test(sub(root, "test", file, false), "[test]", file);
   read_test(test, s);
   Table bond(sub(root, "bond", file, true), "[bond]", file);
-  // The grades' mean radius R, for Eqs. 6-7.
-  double rs = 0, fs = 0;
-  for (std::size_t k = 0; k < s.specimen.grades.radius.size(); ++k)
-    rs += s.specimen.grades.radius[k] * s.specimen.grades.fraction[k],
-        fs += s.specimen.grades.fraction[k];
-  read_bond_table(bond, s.test, rs / fs, table1_bond_defaults());
+  read_bond_table(bond, s.test, mean_grade_radius(s.specimen), table1_bond_defaults());
   // Paths of specimen files are relative to the scenario.
   const auto dir = std::filesystem::path(file).parent_path();
   auto resolve = [&](std::string& p) {
