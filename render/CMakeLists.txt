@@ -37,6 +37,7 @@ add_library(rocklab_render STATIC
   plot/injection_plot.cpp
   frame_renderer.cpp
   series.cpp
+  anisotropy_figures.cpp
 )
 target_include_directories(rocklab_render PUBLIC ${PROJECT_SOURCE_DIR})
 # OSMesa must come before VTK (and so before libGL/libOpenGL) on the link line: the GL 1.1 entry

@@ -38,8 +38,9 @@ Field parse_field(const std::string& name) {
   if (name == "cracks") return Field::Cracks;
   if (name == "pressure") return Field::Pressure;
   if (name == "forces") return Field::Forces;
+  if (name == "array") return Field::Array;
   throw std::runtime_error("field '" + name +
-                           "': expected displacement, cracks, pressure or forces");
+                           "': expected displacement, cracks, pressure, forces or array");
 }
 
 const char* field_name(Field f) {
@@ -52,6 +53,8 @@ const char* field_name(Field f) {
     return "pressure";
   case Field::Forces:
     return "forces";
+  case Field::Array:
+    return "array";
   }
   return "?";
 }
@@ -213,8 +216,11 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
   const FrameOptions& o = I.opt;
   FrameInfo info;
 
+  if (o.field == Field::Array && o.array.empty())
+    throw std::runtime_error("field 'array': no point array named (FrameOptions::array, --array)");
   auto grid =
       read_particles(vtu, o.field == Field::Displacement ? std::vector<std::string>{"displacement"}
+                          : o.field == Field::Array      ? std::vector<std::string>{o.array}
                                                          : std::vector<std::string>{});
   I.load_run_files(vtu);
   info.time = snapshot_time(grid, std::nan(""));
@@ -272,20 +278,23 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
   std::string what;
 
   switch (o.field) {
+  case Field::Array:
   case Field::Displacement: {
+    const bool disp = o.field == Field::Displacement;
     vtkSmartPointer<vtkUnstructuredGrid> ref;
-    if (!o.reference_vtu.empty()) {
+    if (disp && !o.reference_vtu.empty()) {
       if (!I.reference) I.reference = read_particles(o.reference_vtu, {"id", "displacement"});
       ref = I.reference;
     }
-    const auto values = displacement_values(grid, o.component, ref, vtu);
+    const auto values =
+        disp ? displacement_values(grid, o.component, ref, vtu) : point_values(grid, o.array, vtu);
     double lo = 0.0, hi = 0.0;
     if (!values.empty()) {
       const auto [mn, mx] = std::minmax_element(values.begin(), values.end());
       lo = *mn;
       hi = *mx;
     }
-    if (o.component == Component::Magnitude) lo = 0.0;
+    if (!disp || o.component == Component::Magnitude) lo = std::min(lo, 0.0);
     info.range = I.range_for(lo, hi);
     auto lut = make_field_lut(info.range.first, info.range.second);
     colour_by(spheres, values, lut);
@@ -311,8 +320,13 @@ FrameInfo FrameRenderer::render_snapshot(const std::string& vtu, const std::stri
                   H);
     }
     const double mag = std::max(std::abs(info.range.first), std::abs(info.range.second));
-    add_colour_bar(panel, lut, component_label(o.component), display_unit("m", mag), H);
-    what = std::string("displacement ") + component_label(o.component);
+    if (disp) {
+      add_colour_bar(panel, lut, component_label(o.component), display_unit("m", mag), H);
+      what = std::string("displacement ") + component_label(o.component);
+    } else {
+      add_colour_bar(panel, lut, o.array, display_unit(o.array_unit, mag), H);
+      what = o.array;
+    }
     break;
   }
   case Field::Cracks: {

@@ -18,13 +18,18 @@
 
 namespace rl::render {
 
-enum class Field { Displacement, Cracks, Pressure, Forces };
-Field parse_field(const std::string& name); // displacement|cracks|pressure|forces; throws
+// Array: particles coloured by any scalar point array of the snapshot (FrameOptions::array), e.g.
+// the anisotropy lab's localisation coefficient f_coe (docs/ANISOTROPY.md), drawn like the
+// displacement (whole specimen and central section).
+enum class Field { Displacement, Cracks, Pressure, Forces, Array };
+Field parse_field(const std::string& name); // displacement|cracks|pressure|forces|array; throws
 const char* field_name(Field f);
 
 struct FrameOptions {
   Field field = Field::Displacement;
   Component component = Component::Magnitude; // displacement: |u| or one component
+  std::string array;                          // Field::Array: the point array's name
+  std::string array_unit = "1";               // ... and its SI unit on the colour bar
   int width = 1280, height = 720;
   Backend backend = Backend::Auto;
   CameraPreset camera = CameraPreset::Auto;

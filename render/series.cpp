@@ -29,7 +29,8 @@ SeriesStats series_stats(const std::vector<SnapshotEntry>& snaps, const FrameOpt
   for (const auto& s : snaps) {
     auto g = read_particles(s.vtu, f.field == Field::Displacement
                                        ? std::vector<std::string>{"displacement"}
-                                       : std::vector<std::string>{});
+                                   : f.field == Field::Array ? std::vector<std::string>{f.array}
+                                                             : std::vector<std::string>{});
     if (g->GetNumberOfPoints() > 0) {
       const auto b = camera_box(spheres_of(g));
       for (int k = 0; k < 3; ++k) {
@@ -40,6 +41,12 @@ SeriesStats series_stats(const std::vector<SnapshotEntry>& snaps, const FrameOpt
     switch (f.field) {
     case Field::Displacement:
       for (double v : displacement_values(g, f.component, ref, s.vtu)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      break;
+    case Field::Array:
+      for (double v : point_values(g, f.array, s.vtu)) {
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "render/anisotropy_figures.hpp"
 #include "render/series.hpp"
 
 namespace rl::cli {
@@ -19,7 +20,7 @@ namespace {
 
 struct RenderArgs {
   std::string run_dir, field = "displacement", component = "mag", size = "1280x720", out,
-                       camera = "auto", backend = "auto", title;
+                       camera = "auto", backend = "auto", title, array;
   std::vector<double> range;
   bool video = false, no_section = false, no_plots = false, no_export = false, no_walls = false,
        quiet = false;
@@ -45,9 +46,19 @@ void render_command(const RenderArgs& a) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(a.run_dir))
     throw std::runtime_error(a.run_dir + ": not a directory (expected a run directory)");
+  if (render::is_anisotropy_sweep(a.run_dir)) { // `rocklab anisotropy --out DIR`: its figures
+    render::AnisotropyFigureOptions fo;
+    parse_size(a.size, fo.width, fo.height);
+    fo.backend = render::parse_backend(a.backend);
+    const auto figs = render::anisotropy_figures(a.run_dir, fo);
+    if (!a.quiet)
+      std::printf("%zu anisotropy figures in %s/figures\n", figs.size(), a.run_dir.c_str());
+    return;
+  }
   render::SeriesOptions so;
   so.frame.field = render::parse_field(a.field);
   so.frame.component = render::parse_component(a.component);
+  so.frame.array = a.array;
   parse_size(a.size, so.frame.width, so.frame.height);
   so.frame.camera = render::parse_camera(a.camera);
   so.frame.backend = render::parse_backend(a.backend);
@@ -87,8 +98,10 @@ void register_render(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a run directory: PNG frames, MP4 video, plots, ParaView files");
   cmd->add_option("run-dir", a->run_dir, "Run directory written by `rocklab run`")->required();
-  cmd->add_option("--field,-f", a->field, "displacement | cracks | pressure | forces")
+  cmd->add_option("--field,-f", a->field, "displacement | cracks | pressure | forces | array")
       ->capture_default_str();
+  cmd->add_option("--array", a->array,
+                  "array: the scalar point array to colour by (e.g. f_coe in an anisotropy test)");
   cmd->add_option("--component", a->component, "displacement: mag | x | y | z")
       ->capture_default_str();
   cmd->add_flag("--video", a->video, "Also encode <field>.mp4 (H.264) from the frames");

@@ -82,6 +82,17 @@ const char* component_label(Component c) {
   return "u";
 }
 
+std::vector<double> point_values(vtkUnstructuredGrid* grid, const std::string& name,
+                                 const std::string& where) {
+  auto* a = grid->GetPointData()->GetArray(name.c_str());
+  if (!a || a->GetNumberOfComponents() != 1)
+    throw std::runtime_error(where + ": point data has no 1-component array '" + name + "'");
+  std::vector<double> out(static_cast<std::size_t>(grid->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+    out[static_cast<std::size_t>(i)] = a->GetComponent(i, 0);
+  return out;
+}
+
 std::vector<double> displacement_values(vtkUnstructuredGrid* grid, Component c,
                                         vtkUnstructuredGrid* reference, const std::string& where) {
   auto* u = grid->GetPointData()->GetArray("displacement");

@@ -40,6 +40,10 @@ const char* component_label(Component c);           // "|u|", "u_x", ...
 std::vector<double> displacement_values(vtkUnstructuredGrid* grid, Component c,
                                         vtkUnstructuredGrid* reference, const std::string& where);
 
+// The values of a one-component point array (e.g. f_coe); throws naming the array when missing.
+std::vector<double> point_values(vtkUnstructuredGrid* grid, const std::string& name,
+                                 const std::string& where);
+
 // Colours `set.rgb` from `values` through the lookup table.
 void colour_by(SphereSet& set, const std::vector<double>& values, vtkLookupTable* lut);
 void colour_all(SphereSet& set, const Rgb& rgb);
