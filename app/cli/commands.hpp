@@ -20,6 +20,7 @@ void register_sweep(CLI::App& app);    // rocklab sweep <study.toml> --out DIR (
 void register_calibrate(CLI::App& app); // rocklab calibrate <calibration.toml> --out DIR
 #endif
 void register_hydrofrac(CLI::App& app); // rocklab hydrofrac <scenario.toml> --out DIR (ch. III)
+void register_anisotropy(CLI::App& app); // rocklab anisotropy <scenario.toml> --out DIR
 #ifdef ROCKLAB_HAVE_GEOMETRY
 void register_geometry(CLI::App& app);  // rocklab reconstruct ..., rocklab blocks ...
 #endif

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   rl::cli::register_calibrate(app);
 #endif
   rl::cli::register_hydrofrac(app);
+  rl::cli::register_anisotropy(app);
 #ifdef ROCKLAB_HAVE_GEOMETRY
   rl::cli::register_geometry(app);
 #endif
