@@ -74,7 +74,7 @@ TEST(AnisotropyScenario, GoodFileAndDefaults) {
   EXPECT_EQ(s.base.specimen.count, 300u);
   EXPECT_EQ(s.lab.test.model, "new_bond");
   EXPECT_EQ(s.lab.test.bond.kn, 1e8);
-  EXPECT_EQ(s.lab.test.bond.ks, 1e8);                    // ks defaults to kn when kn is given
+  EXPECT_EQ(s.lab.test.bond.ks, 5e7); // ks keeps Table II.2's k_s = k_n / 2 when only kn is given
   EXPECT_EQ(s.lab.test.bond.tan_phi1, 1.9);              // Table II.2 for what [matrix] leaves out
   EXPECT_TRUE(s.lab.test.bond.residual_single_friction); // Eq. II.5
   EXPECT_EQ(s.lab.bedding.joint.kn, 2e8);
