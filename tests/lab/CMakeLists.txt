@@ -8,6 +8,7 @@ add_executable(test_lab
   test_cube_triaxial.cpp
   test_anisotropy_units.cpp
   test_anisotropy_scenario.cpp
+  test_anisotropy_lab.cpp
 )
 target_link_libraries(test_lab PRIVATE rocklab_engine rocklab_scenario GTest::gtest_main)
 target_compile_definitions(test_lab PRIVATE ROCKLAB_SAMPLES="${PROJECT_SOURCE_DIR}/samples")
