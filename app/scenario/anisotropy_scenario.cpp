@@ -183,13 +183,7 @@ BondParams matrix_defaults() {
 } // namespace
 
 AnisotropyScenario parse_anisotropy_scenario(const std::string& text, const std::string& file) {
-  toml::table root;
-  try {
-    root = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(file + ":" + std::to_string(e.source().begin.line) + ": " +
-                        std::string(e.description()));
-  }
+  const toml::table root = lab_toml::parse(text, file);
   AnisotropyScenario s;
   s.path = file;
   const std::set<std::string> tables{"title",   "specimen", "matrix", "joint",      "orientation",

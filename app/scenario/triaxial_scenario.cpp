@@ -126,13 +126,7 @@ void read_test(Table& t, TriaxialScenario& s) {
 } // namespace
 
 TriaxialScenario parse_triaxial_scenario(const std::string& text, const std::string& file) {
-  toml::table root;
-  try {
-    root = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(file + ":" + std::to_string(e.source().begin.line) + ": " +
-                        std::string(e.description()));
-  }
+  const toml::table root = lab_toml::parse(text, file);
   TriaxialScenario s;
   s.path = file;
   for (auto&& [k, v] : root) {
